@@ -1,0 +1,13 @@
+add_library(spotter_core SHARED
+  src/interfaces.cc
+  src/params.cc
+  src/registry.cc
+  src/space.cc)
+add_library(Spotter::core ALIAS spotter_core)
+set_target_properties(spotter_core PROPERTIES OUTPUT_NAME spotter_core)
+target_include_directories(spotter_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(spotter_core
+  PUBLIC Eigen3::Eigen spotter_boost_dll
+  PRIVATE spotter_warnings)

@@ -1,0 +1,36 @@
+// Number formatting shared by messages, CSV files and `describe`: the shortest text that reads
+// back to the same value, independent of the locale.
+#pragma once
+
+#include <charconv>
+#include <string>
+
+namespace spotter {
+
+/// Shortest round-trip text of a double ("0.1", "1e-05", "inf").
+inline std::string FormatDouble(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+/// Shortest round-trip text of a float (for float32 observations).
+inline std::string FormatFloat(float value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+/// Appends the shortest round-trip text of `value` to `out` without a temporary string.
+inline void AppendDouble(std::string& out, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+inline void AppendFloat(std::string& out, float value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+}  // namespace spotter

@@ -1,0 +1,11 @@
+# Every plugin folder with a CMakeLists.txt is built.
+foreach(kind envs agents boundaries)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${kind}
+       ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/${child}/CMakeLists.txt)
+      add_subdirectory(${kind}/${child})
+    endif()
+  endforeach()
+endforeach()
