@@ -1,5 +1,6 @@
 add_library(spotter_core SHARED
   src/interfaces.cc
+  src/io.cc
   src/params.cc
   src/registry.cc
   src/space.cc)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "spotter/error.h"
 #include "spotter/export.h"
 #include "spotter/params.h"
 #include "spotter/plugin.h"

@@ -1,0 +1,53 @@
+// Pieces shared by the `spotter` commands.
+#pragma once
+
+#include <boost/program_options.hpp>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "spotter/error.h"
+#include "spotter/registry.h"
+
+namespace spotter::cli {
+
+namespace po = boost::program_options;
+
+/// A command line the user got wrong: exit status 2.
+class UsageError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Options every command takes.
+struct CommonOptions {
+  std::vector<std::string> plugin_paths;  ///< --plugin-path: folders or .so files.
+};
+
+/// Adds --plugin-path and --help to `desc`.
+void AddCommonOptions(po::options_description& desc, CommonOptions& common);
+
+/// Parses `args` (the words after the command name) against `desc`; true if --help was given, in
+/// which case the usage has been printed. @throws UsageError.
+bool Parse(const std::vector<std::string>& args, const po::options_description& desc,
+           const std::string& usage, po::variables_map& vm,
+           const po::positional_options_description* positional = nullptr);
+
+/// A registry with the default locations, then each --plugin-path; load problems are printed to
+/// `err` as warnings. @throws PluginError for an explicit path that cannot be loaded.
+std::unique_ptr<Registry> LoadRegistry(const CommonOptions& common, std::ostream& err);
+
+/// `--set PREFIX.KEY=VALUE` settings split by prefix. @throws UsageError for a prefix not in
+/// `allowed` or a malformed setting.
+struct PrefixedSettings {
+  Settings env, agent, boundary, intervention;
+};
+PrefixedSettings SplitSettings(const std::vector<std::string>& sets,
+                               const std::vector<std::string>& allowed);
+
+int RunList(const std::vector<std::string>& args);
+int RunDescribe(const std::vector<std::string>& args);
+int RunRollout(const std::vector<std::string>& args);
+
+}  // namespace spotter::cli

@@ -1,0 +1,59 @@
+// spotter: the command line. One function per command (list, describe, rollout); every error a
+// user can cause ends as one line on stderr and exit status 2.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: spotter COMMAND [OPTIONS]
+
+commands:
+  list       the plugins found, with kind, version and file
+  describe   one plugin's parameters (and an env's spaces and signals)
+  rollout    run an agent in an env and print or write the steps as CSV
+
+spotter COMMAND --help shows the options of a command.
+plugins are searched in the built-in folder, then SPOTTER_PLUGIN_PATH, then --plugin-path.)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace spotter::cli;
+  std::vector<std::string> words(argv + 1, argv + argc);
+  if (words.empty() || words[0] == "--help" || words[0] == "-h" || words[0] == "help") {
+    std::cout << kUsage << '\n';
+    return words.empty() ? 2 : 0;
+  }
+  if (words[0] == "--version") {
+    std::cout << "spotter " << spotter::kSdkVersion << " (ABI " << spotter::kAbiVersion << ")\n";
+    return 0;
+  }
+  const std::string command = words[0];
+  const std::vector<std::string> args(words.begin() + 1, words.end());
+  try {
+    if (command == "list") return RunList(args);
+    if (command == "describe") return RunDescribe(args);
+    if (command == "rollout") return RunRollout(args);
+    std::cerr << "spotter: unknown command '" << command
+              << "'; commands: list, describe, rollout (see spotter --help)\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "spotter " << command << ": " << e.what() << '\n';
+    return 2;
+  } catch (const spotter::ParamError& e) {
+    std::cerr << "spotter " << command << ": " << e.what() << '\n';
+    return 2;
+  } catch (const spotter::PluginError& e) {
+    std::cerr << "spotter " << command << ": " << e.what() << '\n';
+    return 2;
+  } catch (const spotter::CompatibilityError& e) {
+    std::cerr << "spotter " << command << ": " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "spotter " << command << ": " << e.what() << '\n';
+    return 1;
+  }
+}
