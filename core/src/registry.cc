@@ -12,6 +12,7 @@
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 
 #include "spotter/error.h"
@@ -37,6 +38,13 @@ std::string DlErrorText(const std::string& what) {
 
 std::string StampSdkVersion(const AbiStamp& stamp) {
   return std::string(stamp.sdk_version, strnlen(stamp.sdk_version, sizeof stamp.sdk_version));
+}
+
+bool HasElfMagic(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char magic[4] = {};
+  in.read(magic, 4);
+  return in && magic[0] == 0x7f && magic[1] == 'E' && magic[2] == 'L' && magic[3] == 'F';
 }
 
 bool ValidKind(PluginKind kind) {
@@ -121,6 +129,9 @@ std::optional<LoadProblem> Registry::TryAdd(const fs::path& given) {
   }
 
   // 1. Sections, read from the file without running it.
+  if (!HasElfMagic(file)) {
+    return LoadProblem{file, CannotLoad(file) + "not a shared library (no ELF header)"};
+  }
   try {
     boost::dll::library_info elf(file);
     const auto sections = elf.sections();
@@ -145,7 +156,10 @@ std::optional<LoadProblem> Registry::TryAdd(const fs::path& given) {
   try {
     library->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    return LoadProblem{file, CannotLoad(file) + DlErrorText(e.what())};
+    std::string reason = DlErrorText(e.what());
+    const std::string prefix = file.string() + ": ";
+    if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+    return LoadProblem{file, CannotLoad(file) + reason};
   }
 
   // 3. The ABI stamp, before anything else of the library is used.
