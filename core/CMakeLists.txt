@@ -1,4 +1,5 @@
 add_library(spotter_core SHARED
+  src/conformance.cc
   src/interfaces.cc
   src/io.cc
   src/params.cc

@@ -13,3 +13,18 @@ get_property(fixture_targets GLOBAL PROPERTY SPOTTER_FIXTURE_TARGETS)
 get_property(plugin_targets GLOBAL PROPERTY SPOTTER_PLUGIN_TARGETS)
 add_dependencies(unit_tests ${fixture_targets} ${plugin_targets})
 gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST)
+
+# Every conformance check on every discovered plugin.
+get_property(built_plugins GLOBAL PROPERTY SPOTTER_BUILT_PLUGINS)
+set(SPOTTER_BUILT_PLUGINS_LIST "")
+foreach(p ${built_plugins})
+  string(APPEND SPOTTER_BUILT_PLUGINS_LIST "\"${p}\", ")
+endforeach()
+configure_file(conformance/built_plugins.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/built_plugins.h
+               @ONLY)
+add_executable(conformance_tests conformance/conformance_test.cc)
+target_include_directories(conformance_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(conformance_tests PRIVATE spotter_core spotter_warnings GTest::gtest_main
+                      GTest::gmock)
+add_dependencies(conformance_tests ${plugin_targets})
+gtest_discover_tests(conformance_tests TEST_PREFIX "conformance." DISCOVERY_MODE PRE_TEST)

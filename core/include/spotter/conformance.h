@@ -1,0 +1,51 @@
+// Conformance checks for plugins, one list per kind. The ctest suites and `spotter check` run
+// this same code, so an out-of-tree author gets exactly the checks the built-in plugins pass.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spotter/export.h"
+#include "spotter/registry.h"
+
+namespace spotter::conformance {
+
+enum class Status { kPass, kFail, kSkip };
+
+/// "pass", "fail", "skip".
+SPOTTER_API const char* StatusName(Status status);
+
+struct Result {
+  Status status = Status::kPass;
+  std::string detail;  ///< Why it failed or was skipped; empty on a pass.
+};
+
+/// One check: a kebab-case name, a doc line, and the code.
+struct Check {
+  std::string name;
+  std::string doc;
+  std::function<void(const Registry&, const PluginEntry&)> run;  ///< Throws to fail or skip.
+};
+
+/// Thrown by a check that cannot apply to this plugin; the message says why.
+class SPOTTER_API Skipped : public Error {
+ public:
+  using Error::Error;
+  ~Skipped() override;
+};
+
+/// Thrown by a check that failed; the message says what was expected and what was seen.
+class SPOTTER_API Failed : public Error {
+ public:
+  using Error::Error;
+  ~Failed() override;
+};
+
+/// The checks for a plugin of `kind`: those for every plugin, then the kind's own.
+SPOTTER_API std::vector<Check> ChecksFor(PluginKind kind);
+
+/// Runs one check; any exception other than Skipped is a failure with its message.
+SPOTTER_API Result Run(const Check& check, const Registry& registry, const PluginEntry& entry);
+
+}  // namespace spotter::conformance

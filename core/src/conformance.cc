@@ -1,0 +1,581 @@
+// The conformance checks (see conformance.h). Each check builds what it needs from the registry
+// with default parameters, so it sees the plugin as a user would.
+#include "spotter/conformance.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#include "spotter/format.h"
+#include "spotter/rng.h"
+
+namespace spotter::conformance {
+namespace {
+
+namespace fs = std::filesystem;
+
+void Expect(bool condition, const std::string& message) {
+  if (!condition) throw Failed(message);
+}
+
+std::string Vec(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) out += ", ";
+    AppendDouble(out, v[i]);
+  }
+  return out + "]";
+}
+
+bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
+
+PluginPtr<Env> MakeEnv(const PluginEntry& entry, const Settings& settings = {}) {
+  return Registry::CreateFrom<PluginKind::kEnv>(
+      entry, entry.schema.Resolve(Who(entry.kind, entry.name), settings));
+}
+
+/// A trajectory: observations, rewards and flags of `steps` steps from Reset(seed), with actions
+/// drawn from Rng(action_seed), resetting (without seed) at the end of each episode.
+struct Trace {
+  std::vector<Eigen::VectorXd> observations;
+  std::vector<double> rewards;
+  std::vector<int> flags;
+  bool operator==(const Trace& o) const {
+    return observations == o.observations && rewards == o.rewards && flags == o.flags;
+  }
+};
+
+Trace Run(Env& env, std::uint64_t seed, std::uint64_t action_seed, int steps) {
+  Trace trace;
+  Rng rng(action_seed);
+  Eigen::VectorXd obs, action;
+  StepResult result;
+  env.Reset(seed, obs);
+  trace.observations.push_back(obs);
+  for (int t = 0; t < steps; ++t) {
+    SampleInto(env.action_space(), rng, action);
+    env.Step(action, result);
+    trace.observations.push_back(result.observation);
+    trace.rewards.push_back(result.reward);
+    trace.flags.push_back(int(result.terminated) * 2 + int(result.truncated));
+    if (result.terminated || result.truncated) {
+      env.Reset(std::nullopt, obs);
+      trace.observations.push_back(obs);
+    }
+  }
+  return trace;
+}
+
+// ---- every plugin ------------------------------------------------------------------------------
+
+void DefaultsConstruct(const Registry& registry, const PluginEntry& entry) {
+  const ParamValues values = registry.Resolve(entry, {});
+  switch (entry.kind) {
+    case PluginKind::kEnv:
+      Registry::CreateFrom<PluginKind::kEnv>(entry, values);
+      break;
+    case PluginKind::kAgent:
+      Registry::CreateFrom<PluginKind::kAgent>(entry, values);
+      break;
+    case PluginKind::kBoundary:
+      Registry::CreateFrom<PluginKind::kBoundary>(entry, values);
+      break;
+    case PluginKind::kIntervention:
+      Registry::CreateFrom<PluginKind::kIntervention>(entry, values);
+      break;
+  }
+}
+
+void SchemaIsDocumented(const Registry&, const PluginEntry& entry) {
+  Expect(!entry.version.empty(), "the plugin has no version");
+  Expect(!entry.summary.empty(), "the plugin has no summary line");
+  std::set<std::string> seen;
+  for (const auto& s : entry.schema.specs()) {
+    Expect(!s.doc.empty(), "parameter '" + s.key + "' has no doc line");
+    Expect(s.doc.find('\n') == std::string::npos, "doc of '" + s.key + "' is not one line");
+    bool snake = !s.key.empty();
+    for (char c : s.key) snake = snake && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_');
+    Expect(snake, "parameter key '" + s.key + "' is not snake_case");
+    Expect(seen.insert(s.key).second, "parameter '" + s.key + "' declared twice");
+    if (s.type == ParamType::kChoice) {
+      Expect(!s.choices.empty(), "choice parameter '" + s.key + "' has no choices");
+    }
+  }
+}
+
+void UnknownKeyIsRejected(const Registry& registry, const PluginEntry& entry) {
+  try {
+    registry.Resolve(entry, {{"no_such_parameter_xyz", "1"}});
+  } catch (const ParamError& e) {
+    const std::string msg = e.what();
+    Expect(msg.find(Who(entry.kind, entry.name)) != std::string::npos &&
+               msg.find("'no_such_parameter_xyz'") != std::string::npos,
+           "message does not name the plugin and the key: " + msg);
+    return;
+  }
+  throw Failed("an unknown parameter was accepted");
+}
+
+void OutOfRangeIsRejected(const Registry& registry, const PluginEntry& entry) {
+  int tried = 0;
+  for (const auto& s : entry.schema.specs()) {
+    if (s.type != ParamType::kInt && s.type != ParamType::kDouble) continue;
+    for (const auto& bound : {s.min, s.max}) {
+      if (!bound) continue;
+      const double outside = bound == s.min ? *s.min - 1 : *s.max + 1;
+      const std::string text = s.type == ParamType::kInt
+                                   ? std::to_string(static_cast<std::int64_t>(outside))
+                                   : FormatDouble(outside);
+      ++tried;
+      try {
+        registry.Resolve(entry, {{s.key, text}});
+        throw Failed("'" + s.key + "' = " + text + " was accepted outside " + s.AllowedText());
+      } catch (const ParamError& e) {
+        Expect(std::string(e.what()).find("'" + s.key + "'") != std::string::npos,
+               std::string("message does not name the key: ") + e.what());
+      }
+    }
+  }
+  if (tried == 0) throw Skipped("no parameter declares a range");
+}
+
+void ValuesRoundTripAsText(const Registry& registry, const PluginEntry& entry) {
+  // What a run folder records (the text of every resolved value) must resolve to the same values.
+  const ParamValues defaults = registry.Resolve(entry, {});
+  Settings written;
+  for (const auto& [key, value] : defaults.items()) written.emplace_back(key, FormatParamValue(value));
+  const ParamValues read = registry.Resolve(entry, written);
+  Expect(read == defaults, "resolving the written defaults gave other values");
+}
+
+void CreateDestroyLoop(const Registry& registry, const PluginEntry& entry) {
+  for (int i = 0; i < 10; ++i) DefaultsConstruct(registry, entry);
+}
+
+// ---- envs --------------------------------------------------------------------------------------
+
+void EnvSpacesAreWellFormed(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry);
+  Expect(FlatSize(env->observation_space()) > 0, "empty observation space");
+  Expect(FlatSize(env->action_space()) > 0, "empty action space");
+  Expect(env->max_episode_steps() > 0, "max_episode_steps() must be positive");
+  Expect(std::isfinite(env->reward_threshold()), "reward_threshold() is not finite");
+}
+
+void EnvResetObservationIsInSpace(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    Eigen::VectorXd obs;
+    env->Reset(seed, obs);
+    Expect(Contains(env->observation_space(), obs),
+           "reset(" + std::to_string(seed) + ") observation " + Vec(obs) + " is not in " +
+               Describe(env->observation_space()));
+  }
+}
+
+void EnvSameSeedSameTrajectory(const Registry&, const PluginEntry& entry) {
+  auto a = MakeEnv(entry), b = MakeEnv(entry);
+  const Trace first = Run(*a, 42, 7, 300);
+  Expect(first == Run(*b, 42, 7, 300), "two instances with the same seed and actions differ");
+  Expect(first == Run(*a, 42, 7, 300), "the same instance reset with the same seed differs");
+}
+
+void EnvDifferentSeedsDifferentResets(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry);
+  Eigen::VectorXd a, b, c;
+  env->Reset(1, a);
+  env->Reset(2, b);
+  Expect(a != b, "reset(1) and reset(2) gave the same observation " + Vec(a));
+  env->Reset(1, c);
+  Expect(a == c, "reset(1) twice gave different observations");
+  env->Reset(std::nullopt, c);
+  Expect(a != c, "reset() without a seed after reset(1) repeated the seeded observation");
+}
+
+void EnvObservationsAreCopies(const Registry&, const PluginEntry& entry) {
+  auto a = MakeEnv(entry), b = MakeEnv(entry);
+  Eigen::VectorXd obs_a, obs_b, action;
+  a->Reset(3, obs_a);
+  b->Reset(3, obs_b);
+  obs_a.setConstant(1e6);  // scribbling on what the env gave back must not reach the env
+  Rng rng(1);
+  SampleInto(a->action_space(), rng, action);
+  StepResult ra, rb;
+  a->Step(action, ra);
+  b->Step(action, rb);
+  Expect(ra.observation == rb.observation, "changing a returned observation changed the env");
+  Eigen::VectorXd observed;
+  a->Observe(observed);
+  Expect(observed == ra.observation, "Observe() differs from the observation Step() returned");
+}
+
+void EnvRandomStepsStayFiniteAndInSpace(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry);
+  Rng rng(5);
+  Eigen::VectorXd obs, action;
+  StepResult result;
+  env->Reset(5, obs);
+  for (int t = 0; t < 1000; ++t) {
+    SampleInto(env->action_space(), rng, action);
+    env->Step(action, result);
+    Expect(AllFinite(result.observation), "non-finite observation " + Vec(result.observation) +
+                                              " at step " + std::to_string(t));
+    Expect(std::isfinite(result.reward), "non-finite reward at step " + std::to_string(t));
+    Expect(Contains(env->observation_space(), result.observation),
+           "observation " + Vec(result.observation) + " outside " +
+               Describe(env->observation_space()) + " at step " + std::to_string(t));
+    if (result.terminated || result.truncated) env->Reset(std::nullopt, obs);
+  }
+}
+
+void EnvTruncatesExactlyAtTheLimit(const Registry&, const PluginEntry& entry) {
+  // With a small limit, when the schema has one, random episodes reach it.
+  const bool has_key = entry.schema.Find("max_episode_steps") != nullptr;
+  auto env = has_key ? MakeEnv(entry, {{"max_episode_steps", "5"}}) : MakeEnv(entry);
+  const int limit = env->max_episode_steps();
+  if (has_key) Expect(limit == 5, "max_episode_steps=5 gave max_episode_steps() = " + std::to_string(limit));
+  Rng rng(9);
+  Eigen::VectorXd obs, action;
+  StepResult result;
+  int truncations = 0;
+  for (int episode = 0; episode < 20; ++episode) {
+    env->Reset(episode == 0 ? std::optional<std::uint64_t>(9) : std::nullopt, obs);
+    for (int t = 1;; ++t) {
+      SampleInto(env->action_space(), rng, action);
+      env->Step(action, result);
+      Expect(result.truncated == (t == limit),
+             "step " + std::to_string(t) + " of an episode limited to " + std::to_string(limit) +
+                 " has truncated = " + (result.truncated ? "true" : "false"));
+      if (result.terminated || result.truncated) break;
+      Expect(t < limit, "the episode ran past its limit");
+    }
+    truncations += result.truncated ? 1 : 0;
+  }
+  if (truncations == 0) throw Skipped("no random episode reached the limit of " + std::to_string(limit));
+}
+
+void EnvStepAfterEndThrows(const Registry&, const PluginEntry& entry) {
+  const bool has_key = entry.schema.Find("max_episode_steps") != nullptr;
+  auto env = has_key ? MakeEnv(entry, {{"max_episode_steps", "3"}}) : MakeEnv(entry);
+  Rng rng(2);
+  Eigen::VectorXd obs, action;
+  StepResult result;
+  env->Reset(2, obs);
+  for (int t = 0; t < env->max_episode_steps() && !(result.terminated || result.truncated); ++t) {
+    SampleInto(env->action_space(), rng, action);
+    env->Step(action, result);
+  }
+  Expect(result.terminated || result.truncated, "the episode did not end");
+  try {
+    env->Step(action, result);
+  } catch (const ContractError&) {
+    return;
+  }
+  throw Failed("Step() after the end of an episode did not throw ContractError");
+}
+
+void EnvSignalsAreUsable(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry);
+  Eigen::VectorXd obs, action;
+  env->Reset(4, obs);
+  const auto& signals = env->signals();
+  if (signals.empty()) throw Skipped("the env exposes no signals");
+  const GeneralizedState* gs = env->generalized_state();
+  Eigen::VectorXd qpos, qvel;
+  if (gs) gs->GetState(qpos, qvel);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    const auto& s = signals[i];
+    Expect(!s.name.empty() && !s.unit.empty() && !s.doc.empty(),
+           "signal " + std::to_string(i) + " lacks a name, unit or doc");
+    Expect(names.insert(s.name).second, "signal '" + s.name + "' appears twice");
+    Expect(env->FindSignal(s.name) == static_cast<int>(i), "FindSignal('" + s.name + "') is wrong");
+    Expect(std::isfinite(env->ReadSignal(i)), "signal '" + s.name + "' is not finite");
+    for (int direction : {-1, +1}) {
+      env->RestoringAction(i, direction, action);
+      Expect(Contains(env->action_space(), action),
+             "restoring action " + Vec(action) + " of '" + s.name + "' (direction " +
+                 std::to_string(direction) + ") is not in " + Describe(env->action_space()));
+    }
+    Expect(s.coordinate >= -1, "signal '" + s.name + "' has coordinate < -1");
+    if (s.coordinate >= 0) {
+      Expect(gs != nullptr, "signal '" + s.name + "' names a coordinate but the env has no "
+                                                  "generalized state");
+      Expect(s.coordinate < qpos.size(), "signal '" + s.name + "' names coordinate " +
+                                             std::to_string(s.coordinate) + " of " +
+                                             std::to_string(qpos.size()));
+    }
+  }
+}
+
+void EnvSignalCoordinatesMoveTheirSignal(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry);
+  GeneralizedState* gs = env->generalized_state();
+  if (gs == nullptr) throw Skipped("the env has no generalized state");
+  Eigen::VectorXd obs, qpos, qvel;
+  env->Reset(6, obs);
+  int tried = 0;
+  for (std::size_t i = 0; i < env->signals().size(); ++i) {
+    const int c = env->signals()[i].coordinate;
+    if (c < 0) continue;
+    ++tried;
+    gs->GetState(qpos, qvel);
+    const double before = env->ReadSignal(i);
+    const double delta = 1e-3;
+    Eigen::VectorXd moved = qpos;
+    moved[c] += delta;
+    gs->SetState(moved, qvel);
+    const double after = env->ReadSignal(i);
+    Expect(std::abs((after - before) - delta) < 1e-6,
+           "moving qpos[" + std::to_string(c) + "] by 1e-3 moved '" + env->signals()[i].name +
+               "' by " + FormatDouble(after - before));
+    gs->SetState(qpos, qvel);
+  }
+  if (tried == 0) throw Skipped("no signal names a generalized coordinate");
+}
+
+void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry) {
+  auto env = MakeEnv(entry), twin = MakeEnv(entry);
+  GeneralizedState* gs = env->generalized_state();
+  if (gs == nullptr) throw Skipped("the env has no generalized state");
+  Expect(twin->generalized_state() != nullptr, "one instance has a generalized state, one not");
+  Eigen::VectorXd obs, qpos, qvel, qpos2, qvel2;
+  env->Reset(8, obs);
+  twin->Reset(8, obs);
+  gs->GetState(qpos, qvel);
+  Expect(static_cast<std::size_t>(qpos.size()) == gs->position_names().size() &&
+             static_cast<std::size_t>(qvel.size()) == gs->velocity_names().size(),
+         "qpos/qvel sizes differ from their name lists");
+  // Write a perturbed state and read it back.
+  Rng rng(8);
+  for (Eigen::Index i = 0; i < qpos.size(); ++i) qpos[i] += rng.Uniform(-0.02, 0.02);
+  for (Eigen::Index i = 0; i < qvel.size(); ++i) qvel[i] += rng.Uniform(-0.05, 0.05);
+  gs->SetState(qpos, qvel);
+  gs->GetState(qpos2, qvel2);
+  Expect((qpos2 - qpos).cwiseAbs().maxCoeff() < 1e-9 && (qvel2 - qvel).cwiseAbs().maxCoeff() < 1e-9,
+         "wrote qpos " + Vec(qpos) + " qvel " + Vec(qvel) + ", read qpos " + Vec(qpos2) +
+             " qvel " + Vec(qvel2));
+  // The same written state steps the same way in another instance.
+  twin->generalized_state()->SetState(qpos, qvel);
+  Eigen::VectorXd action;
+  SampleInto(env->action_space(), rng, action);
+  StepResult a, b;
+  env->Step(action, a);
+  twin->Step(action, b);
+  Expect(a.observation == b.observation && a.reward == b.reward,
+         "two instances in the same written state stepped differently");
+  // Wrong sizes are an error, not a crash.
+  try {
+    gs->SetState(Eigen::VectorXd::Zero(qpos.size() + 1), qvel);
+  } catch (const Error&) {
+    return;
+  }
+  throw Failed("SetState() with a wrong-sized qpos did not throw");
+}
+
+// ---- agents ------------------------------------------------------------------------------------
+
+struct AgentCase {
+  const char* label;
+  Space observation_space;
+  Space action_space;
+};
+
+std::vector<AgentCase> AgentCases() {
+  const double inf = std::numeric_limits<double>::infinity();
+  return {{"Discrete(2) actions", Box(Eigen::VectorXd::Constant(4, -inf), Eigen::VectorXd::Constant(4, inf), Dtype::kFloat32), Discrete(2)},
+          {"Box(2) actions", Box(Eigen::VectorXd::Constant(3, -inf), Eigen::VectorXd::Constant(3, inf)),
+           Box(Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), Dtype::kFloat32)}};
+}
+
+PluginPtr<Agent> MakeAgent(const PluginEntry& entry, const AgentCase& c, std::uint64_t seed) {
+  auto agent = Registry::CreateFrom<PluginKind::kAgent>(
+      entry, entry.schema.Resolve(Who(entry.kind, entry.name), {}));
+  agent->Initialize(c.observation_space, c.action_space, seed);
+  return agent;
+}
+
+Eigen::MatrixXd RandomObservations(const AgentCase& c, int envs, Rng& rng) {
+  Eigen::MatrixXd obs(FlatSize(c.observation_space), envs);
+  for (int i = 0; i < envs; ++i) obs.col(i) = Sample(c.observation_space, rng);
+  return obs;
+}
+
+void AgentActionsAreInSpace(const Registry&, const PluginEntry& entry) {
+  for (const auto& c : AgentCases()) {
+    auto agent = MakeAgent(entry, c, 1);
+    Expect(agent->num_envs() >= 1, "num_envs() must be at least 1");
+    Rng rng(1);
+    Eigen::MatrixXd actions;
+    for (int t = 0; t < 50; ++t) {
+      const auto obs = RandomObservations(c, agent->num_envs(), rng);
+      for (bool deterministic : {false, true}) {
+        agent->Act(obs, deterministic, actions);
+        Expect(actions.cols() == obs.cols(), std::string(c.label) + ": one action per column expected");
+        for (Eigen::Index i = 0; i < actions.cols(); ++i) {
+          Expect(Contains(c.action_space, actions.col(i)),
+                 std::string(c.label) + ": action " + Vec(actions.col(i)) + " not in " +
+                     Describe(c.action_space));
+        }
+      }
+    }
+  }
+}
+
+Eigen::MatrixXd ActionsFor(Agent& agent, const AgentCase& c, std::uint64_t obs_seed, int calls) {
+  Rng rng(obs_seed);
+  Eigen::MatrixXd all, actions;
+  std::vector<double> flat;
+  for (int t = 0; t < calls; ++t) {
+    agent.Act(RandomObservations(c, agent.num_envs(), rng), false, actions);
+    flat.insert(flat.end(), actions.data(), actions.data() + actions.size());
+  }
+  return Eigen::Map<Eigen::MatrixXd>(flat.data(), 1, static_cast<Eigen::Index>(flat.size()));
+}
+
+void AgentSameSeedSameActions(const Registry&, const PluginEntry& entry) {
+  for (const auto& c : AgentCases()) {
+    auto a = MakeAgent(entry, c, 3), b = MakeAgent(entry, c, 3);
+    Expect(ActionsFor(*a, c, 4, 30) == ActionsFor(*b, c, 4, 30),
+           std::string(c.label) + ": the same seed gave different actions");
+  }
+}
+
+void AgentSaveLoadRoundTrips(const Registry&, const PluginEntry& entry) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("spotter-conformance-" + entry.name + "-" + std::to_string(::getpid()));
+  for (const auto& c : AgentCases()) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    auto a = MakeAgent(entry, c, 5);
+    ActionsFor(*a, c, 6, 5);
+    a->Save(dir);
+    const auto expected = ActionsFor(*a, c, 7, 20);
+    auto b = MakeAgent(entry, c, 1234);
+    b->Load(dir);
+    const bool same = ActionsFor(*b, c, 7, 20) == expected;
+    fs::remove_all(dir);
+    Expect(same, std::string(c.label) + ": a loaded agent acts differently from the saved one");
+  }
+}
+
+void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry) {
+  for (const auto& c : AgentCases()) {
+    auto agent = MakeAgent(entry, c, 9);
+    const int envs = agent->num_envs();
+    Rng rng(9);
+    Eigen::MatrixXd obs = RandomObservations(c, envs, rng), actions;
+    bool updated = false;
+    for (int t = 0; t < 5000 && !updated; ++t) {
+      agent->Act(obs, false, actions);
+      const Eigen::MatrixXd next = RandomObservations(c, envs, rng);
+      const Eigen::VectorXd rewards = Eigen::VectorXd::Ones(envs);
+      const std::vector<bool> terminated(envs, t % 17 == 16), truncated(envs, false);
+      if (agent->Observe({obs, actions, rewards, next, terminated, truncated})) {
+        for (const auto& m : agent->Update()) {
+          Expect(std::isfinite(m.value), std::string(c.label) + ": metric '" + m.name + "' is not finite");
+        }
+        updated = true;
+      }
+      obs = next;
+    }
+    if (!updated) {
+      // An agent that never asks for an update (a non-learner) must still answer one.
+      for (const auto& m : agent->Update()) {
+        Expect(std::isfinite(m.value), std::string(c.label) + ": metric '" + m.name + "' is not finite");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Skipped::~Skipped() = default;
+Failed::~Failed() = default;
+
+const char* StatusName(Status status) {
+  switch (status) {
+    case Status::kPass:
+      return "pass";
+    case Status::kFail:
+      return "fail";
+    case Status::kSkip:
+      return "skip";
+  }
+  return "unknown";
+}
+
+std::vector<Check> ChecksFor(PluginKind kind) {
+  std::vector<Check> checks = {
+      {"defaults-construct", "the defaults validate and construct", DefaultsConstruct},
+      {"schema-documented", "version, summary, and a one-line doc for every snake_case key",
+       SchemaIsDocumented},
+      {"unknown-key-rejected", "an unknown key is an error naming plugin and key",
+       UnknownKeyIsRejected},
+      {"out-of-range-rejected", "a value just outside each range is an error naming the key",
+       OutOfRangeIsRejected},
+      {"values-round-trip", "resolved values written as text resolve to the same values",
+       ValuesRoundTripAsText},
+      {"create-destroy-loop", "objects are created and destroyed repeatedly", CreateDestroyLoop},
+  };
+  auto add = [&](std::vector<Check> more) {
+    checks.insert(checks.end(), more.begin(), more.end());
+  };
+  switch (kind) {
+    case PluginKind::kEnv:
+      add({{"spaces-well-formed", "non-empty spaces, positive episode limit, finite threshold",
+            EnvSpacesAreWellFormed},
+           {"reset-in-space", "reset observations lie in the observation space",
+            EnvResetObservationIsInSpace},
+           {"same-seed-same-trajectory", "same seed and actions give a bit-identical trajectory",
+            EnvSameSeedSameTrajectory},
+           {"seeds-differ", "different seeds give different resets; reset() continues the stream",
+            EnvDifferentSeedsDifferentResets},
+           {"observations-are-copies", "returned observations do not alias the env's state",
+            EnvObservationsAreCopies},
+           {"random-steps-finite", "1,000 random steps give finite values inside the space",
+            EnvRandomStepsStayFiniteAndInSpace},
+           {"truncation-at-limit", "truncated exactly at max_episode_steps, never before or after",
+            EnvTruncatesExactlyAtTheLimit},
+           {"step-after-end-throws", "Step() after the end of an episode throws ContractError",
+            EnvStepAfterEndThrows},
+           {"signals-usable", "signals are named, finite, and their restoring actions are valid",
+            EnvSignalsAreUsable},
+           {"signal-coordinates", "a signal's generalized coordinate moves it one to one",
+            EnvSignalCoordinatesMoveTheirSignal},
+           {"generalized-state-round-trip", "a written generalized state reads back and steps alike",
+            EnvGeneralizedStateRoundTrips}});
+      break;
+    case PluginKind::kAgent:
+      add({{"actions-in-space", "actions lie in Discrete and Box action spaces",
+            AgentActionsAreInSpace},
+           {"same-seed-same-actions", "the same seed gives the same actions",
+            AgentSameSeedSameActions},
+           {"save-load-round-trip", "a loaded agent acts like the saved one",
+            AgentSaveLoadRoundTrips},
+           {"update-finite", "Update() on a small rollout gives finite metrics",
+            AgentUpdateGivesFiniteMetrics}});
+      break;
+    case PluginKind::kBoundary:
+    case PluginKind::kIntervention:
+      break;  // their suites come with the boundaries
+  }
+  return checks;
+}
+
+Result Run(const Check& check, const Registry& registry, const PluginEntry& entry) {
+  try {
+    check.run(registry, entry);
+    return {Status::kPass, ""};
+  } catch (const Skipped& e) {
+    return {Status::kSkip, e.what()};
+  } catch (const std::exception& e) {
+    return {Status::kFail, e.what()};
+  } catch (...) {
+    return {Status::kFail, "unknown exception"};
+  }
+}
+
+}  // namespace spotter::conformance

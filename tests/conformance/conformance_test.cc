@@ -1,0 +1,86 @@
+// Every conformance check (spotter/conformance.h) on every plugin the registry discovers, one
+// ctest case per (plugin, check). The discovery test compares what was found with what CMake
+// built, so a plugin that fails to load fails the suite instead of dropping out of it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "built_plugins.h"
+#include "spotter/conformance.h"
+#include "spotter/registry.h"
+
+namespace spotter {
+namespace {
+
+const Registry& Discovered() {
+  static const Registry* registry = [] {
+    auto* r = new Registry();  // lives for the process: the suites' objects point into it
+    r->AddDefaultLocations();
+    return r;
+  }();
+  return *registry;
+}
+
+struct Case {
+  PluginKind kind;
+  std::string plugin;
+  std::string check;
+};
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases;
+  for (const auto* entry : Discovered().List()) {
+    for (const auto& check : conformance::ChecksFor(entry->kind)) {
+      cases.push_back({entry->kind, entry->name, check.name});
+    }
+  }
+  return cases;
+}
+
+std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
+  std::string name = std::string(PluginKindName(info.param.kind)) + "_" + info.param.plugin + "_" +
+                     info.param.check;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+class Conformance : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Conformance, Passes) {
+  const Case& c = GetParam();
+  const PluginEntry& entry = Discovered().Find(c.kind, c.plugin);
+  for (const auto& check : conformance::ChecksFor(c.kind)) {
+    if (check.name != c.check) continue;
+    const auto result = conformance::Run(check, Discovered(), entry);
+    if (result.status == conformance::Status::kSkip) GTEST_SKIP() << result.detail;
+    EXPECT_EQ(result.status, conformance::Status::kPass) << check.doc << ": " << result.detail;
+    return;
+  }
+  FAIL() << "no check named " << c.check;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlugins, Conformance, ::testing::ValuesIn(Cases()), CaseName);
+
+TEST(Discovery, EveryBuiltPluginIsDiscoveredAndNothingElse) {
+  std::set<std::string> found;
+  for (const auto* e : Discovered().List()) {
+    found.insert(std::string(PluginKindName(e->kind)) + ":" + e->name);
+  }
+  const std::set<std::string> built(std::begin(kBuiltPlugins), std::end(kBuiltPlugins));
+  EXPECT_EQ(found, built);
+  for (const auto& problem : Discovered().problems()) ADD_FAILURE() << problem.message;
+}
+
+TEST(Discovery, EveryKindHasItsChecks) {
+  EXPECT_GT(conformance::ChecksFor(PluginKind::kEnv).size(),
+            conformance::ChecksFor(PluginKind::kBoundary).size());
+  EXPECT_GT(conformance::ChecksFor(PluginKind::kAgent).size(),
+            conformance::ChecksFor(PluginKind::kBoundary).size());
+}
+
+}  // namespace
+}  // namespace spotter
