@@ -28,3 +28,14 @@ target_link_libraries(conformance_tests PRIVATE spotter_core spotter_warnings GT
                       GTest::gmock)
 add_dependencies(conformance_tests ${plugin_targets})
 gtest_discover_tests(conformance_tests TEST_PREFIX "conformance." DISCOVERY_MODE PRE_TEST)
+
+# The command line end to end.
+add_executable(cli_tests integration/cli_test.cc)
+target_link_libraries(cli_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_tests PRIVATE
+  SPOTTER_CLI="$<TARGET_FILE:spotter>"
+  SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")
+add_dependencies(cli_tests spotter ${fixture_targets})
+gtest_discover_tests(cli_tests TEST_PREFIX "cli." DISCOVERY_MODE PRE_TEST)

@@ -58,8 +58,8 @@ PrefixedSettings SplitSettings(const std::vector<std::string>& sets,
     const auto dot = text.find('.');
     const auto eq = text.find('=');
     if (dot == std::string::npos || eq == std::string::npos || dot > eq || eq == dot + 1) {
-      throw UsageError("--set '" + text + "' is not PREFIX.KEY=VALUE; allowed prefixes: " +
-                       allowed_text);
+      throw UsageError("--set '" + text +
+                       "' is not PREFIX.KEY=VALUE; allowed prefixes: " + allowed_text);
     }
     const std::string prefix = text.substr(0, dot);
     const std::string key = text.substr(dot + 1, eq - dot - 1);

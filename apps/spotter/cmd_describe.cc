@@ -29,8 +29,10 @@ std::vector<Row> Rows(const ParamSchema& schema) {
 std::string EscapeMarkdown(std::string text) {
   std::string out;
   for (char c : text) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }
@@ -78,13 +80,12 @@ nlohmann::json EnvFacts(const Registry& registry, const PluginEntry& entry) {
   facts["reward_threshold"] = env->reward_threshold();
   nlohmann::json signals = nlohmann::json::array();
   for (const auto& s : env->signals()) {
-    signals.push_back({{"name", s.name}, {"unit", s.unit}, {"doc", s.doc},
-                       {"coordinate", s.coordinate}});
+    signals.push_back(
+        {{"name", s.name}, {"unit", s.unit}, {"doc", s.doc}, {"coordinate", s.coordinate}});
   }
   facts["signals"] = signals;
   if (const auto* gs = env->generalized_state()) {
-    facts["generalized_state"] = {{"qpos", gs->position_names()},
-                                  {"qvel", gs->velocity_names()}};
+    facts["generalized_state"] = {{"qpos", gs->position_names()}, {"qvel", gs->velocity_names()}};
   } else {
     facts["generalized_state"] = nullptr;
   }
@@ -122,8 +123,8 @@ int RunDescribe(const std::vector<std::string>& args) {
     if (matches.empty()) {
       std::string available;
       for (const auto* e : registry->List()) available += (available.empty() ? "" : ", ") + e->name;
-      throw PluginError("no plugin named '" + name + "'; available: " +
-                        (available.empty() ? "(none)" : available));
+      throw PluginError("no plugin named '" + name +
+                        "'; available: " + (available.empty() ? "(none)" : available));
     }
   }
 
@@ -132,17 +133,19 @@ int RunDescribe(const std::vector<std::string>& args) {
     for (const auto* e : matches) {
       nlohmann::json params = nlohmann::json::array();
       for (const auto& s : e->schema.specs()) {
-        nlohmann::json p = {{"key", s.key},       {"type", ParamTypeName(s.type)},
+        nlohmann::json p = {{"key", s.key},
+                            {"type", ParamTypeName(s.type)},
                             {"default", FormatParamValue(s.default_value)},
-                            {"unit", s.unit},     {"allowed", s.AllowedText()},
+                            {"unit", s.unit},
+                            {"allowed", s.AllowedText()},
                             {"doc", s.doc}};
         if (s.min) p["min"] = *s.min;
         if (s.max) p["max"] = *s.max;
         if (!s.choices.empty()) p["choices"] = s.choices;
         params.push_back(p);
       }
-      nlohmann::json item = {{"name", e->name},       {"kind", PluginKindName(e->kind)},
-                             {"version", e->version}, {"summary", e->summary},
+      nlohmann::json item = {{"name", e->name},          {"kind", PluginKindName(e->kind)},
+                             {"version", e->version},    {"summary", e->summary},
                              {"file", e->file.string()}, {"sdk_version", e->sdk_version},
                              {"parameters", params}};
       if (e->kind == PluginKind::kEnv) item["env"] = EnvFacts(*registry, *e);
@@ -178,9 +181,11 @@ int RunDescribe(const std::vector<std::string>& args) {
         std::cout << "  generalized state  none\n";
       } else {
         std::cout << "  generalized state  qpos:";
-        for (const auto& n : facts["generalized_state"]["qpos"]) std::cout << ' ' << n.get<std::string>();
+        for (const auto& n : facts["generalized_state"]["qpos"])
+          std::cout << ' ' << n.get<std::string>();
         std::cout << "  qvel:";
-        for (const auto& n : facts["generalized_state"]["qvel"]) std::cout << ' ' << n.get<std::string>();
+        for (const auto& n : facts["generalized_state"]["qvel"])
+          std::cout << ' ' << n.get<std::string>();
         std::cout << '\n';
       }
     }

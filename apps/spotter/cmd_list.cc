@@ -48,9 +48,8 @@ int RunList(const std::vector<std::string>& args) {
     name_width = std::max(name_width, e->name.size());
     version_width = std::max(version_width, e->version.size());
   }
-  std::cout << std::left << std::setw(static_cast<int>(name_width) + 2) << "NAME"
-            << std::setw(14) << "KIND" << std::setw(static_cast<int>(version_width) + 2)
-            << "VERSION"
+  std::cout << std::left << std::setw(static_cast<int>(name_width) + 2) << "NAME" << std::setw(14)
+            << "KIND" << std::setw(static_cast<int>(version_width) + 2) << "VERSION"
             << "FILE\n";
   for (const auto* e : entries) {
     std::cout << std::left << std::setw(static_cast<int>(name_width) + 2) << e->name

@@ -72,7 +72,11 @@ int RunRollout(const std::vector<std::string>& args) {
   if (csv == "-") {
     out = &std::cout;
   } else if (!csv.empty()) {
-    file = std::make_unique<AtomicFile>(csv);
+    try {
+      file = std::make_unique<AtomicFile>(csv);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--csv: ") + e.what());
+    }
     out = &file->stream();
   }
   std::ostream& summary = csv == "-" ? std::cerr : std::cout;

@@ -2,11 +2,11 @@
 // with default parameters, so it sees the plugin as a user would.
 #include "spotter/conformance.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 #include "spotter/format.h"
 #include "spotter/rng.h"
@@ -96,7 +96,8 @@ void SchemaIsDocumented(const Registry&, const PluginEntry& entry) {
     Expect(!s.doc.empty(), "parameter '" + s.key + "' has no doc line");
     Expect(s.doc.find('\n') == std::string::npos, "doc of '" + s.key + "' is not one line");
     bool snake = !s.key.empty();
-    for (char c : s.key) snake = snake && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_');
+    for (char c : s.key)
+      snake = snake && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_');
     Expect(snake, "parameter key '" + s.key + "' is not snake_case");
     Expect(seen.insert(s.key).second, "parameter '" + s.key + "' declared twice");
     if (s.type == ParamType::kChoice) {
@@ -145,7 +146,8 @@ void ValuesRoundTripAsText(const Registry& registry, const PluginEntry& entry) {
   // What a run folder records (the text of every resolved value) must resolve to the same values.
   const ParamValues defaults = registry.Resolve(entry, {});
   Settings written;
-  for (const auto& [key, value] : defaults.items()) written.emplace_back(key, FormatParamValue(value));
+  for (const auto& [key, value] : defaults.items())
+    written.emplace_back(key, FormatParamValue(value));
   const ParamValues read = registry.Resolve(entry, written);
   Expect(read == defaults, "resolving the written defaults gave other values");
 }
@@ -220,8 +222,8 @@ void EnvRandomStepsStayFiniteAndInSpace(const Registry&, const PluginEntry& entr
   for (int t = 0; t < 1000; ++t) {
     SampleInto(env->action_space(), rng, action);
     env->Step(action, result);
-    Expect(AllFinite(result.observation), "non-finite observation " + Vec(result.observation) +
-                                              " at step " + std::to_string(t));
+    Expect(AllFinite(result.observation),
+           "non-finite observation " + Vec(result.observation) + " at step " + std::to_string(t));
     Expect(std::isfinite(result.reward), "non-finite reward at step " + std::to_string(t));
     Expect(Contains(env->observation_space(), result.observation),
            "observation " + Vec(result.observation) + " outside " +
@@ -235,7 +237,8 @@ void EnvTruncatesExactlyAtTheLimit(const Registry&, const PluginEntry& entry) {
   const bool has_key = entry.schema.Find("max_episode_steps") != nullptr;
   auto env = has_key ? MakeEnv(entry, {{"max_episode_steps", "5"}}) : MakeEnv(entry);
   const int limit = env->max_episode_steps();
-  if (has_key) Expect(limit == 5, "max_episode_steps=5 gave max_episode_steps() = " + std::to_string(limit));
+  if (has_key)
+    Expect(limit == 5, "max_episode_steps=5 gave max_episode_steps() = " + std::to_string(limit));
   Rng rng(9);
   Eigen::VectorXd obs, action;
   StepResult result;
@@ -253,7 +256,8 @@ void EnvTruncatesExactlyAtTheLimit(const Registry&, const PluginEntry& entry) {
     }
     truncations += result.truncated ? 1 : 0;
   }
-  if (truncations == 0) throw Skipped("no random episode reached the limit of " + std::to_string(limit));
+  if (truncations == 0)
+    throw Skipped("no random episode reached the limit of " + std::to_string(limit));
 }
 
 void EnvStepAfterEndThrows(const Registry&, const PluginEntry& entry) {
@@ -301,8 +305,9 @@ void EnvSignalsAreUsable(const Registry&, const PluginEntry& entry) {
     }
     Expect(s.coordinate >= -1, "signal '" + s.name + "' has coordinate < -1");
     if (s.coordinate >= 0) {
-      Expect(gs != nullptr, "signal '" + s.name + "' names a coordinate but the env has no "
-                                                  "generalized state");
+      Expect(gs != nullptr, "signal '" + s.name +
+                                "' names a coordinate but the env has no "
+                                "generalized state");
       Expect(s.coordinate < qpos.size(), "signal '" + s.name + "' names coordinate " +
                                              std::to_string(s.coordinate) + " of " +
                                              std::to_string(qpos.size()));
@@ -355,8 +360,8 @@ void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry) {
   gs->SetState(qpos, qvel);
   gs->GetState(qpos2, qvel2);
   Expect((qpos2 - qpos).cwiseAbs().maxCoeff() < 1e-9 && (qvel2 - qvel).cwiseAbs().maxCoeff() < 1e-9,
-         "wrote qpos " + Vec(qpos) + " qvel " + Vec(qvel) + ", read qpos " + Vec(qpos2) +
-             " qvel " + Vec(qvel2));
+         "wrote qpos " + Vec(qpos) + " qvel " + Vec(qvel) + ", read qpos " + Vec(qpos2) + " qvel " +
+             Vec(qvel2));
   // The same written state steps the same way in another instance.
   twin->generalized_state()->SetState(qpos, qvel);
   Eigen::VectorXd action;
@@ -385,9 +390,12 @@ struct AgentCase {
 
 std::vector<AgentCase> AgentCases() {
   const double inf = std::numeric_limits<double>::infinity();
-  return {{"Discrete(2) actions", Box(Eigen::VectorXd::Constant(4, -inf), Eigen::VectorXd::Constant(4, inf), Dtype::kFloat32), Discrete(2)},
-          {"Box(2) actions", Box(Eigen::VectorXd::Constant(3, -inf), Eigen::VectorXd::Constant(3, inf)),
-           Box(Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), Dtype::kFloat32)}};
+  return {
+      {"Discrete(2) actions",
+       Box(Eigen::VectorXd::Constant(4, -inf), Eigen::VectorXd::Constant(4, inf), Dtype::kFloat32),
+       Discrete(2)},
+      {"Box(2) actions", Box(Eigen::VectorXd::Constant(3, -inf), Eigen::VectorXd::Constant(3, inf)),
+       Box(Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), Dtype::kFloat32)}};
 }
 
 PluginPtr<Agent> MakeAgent(const PluginEntry& entry, const AgentCase& c, std::uint64_t seed) {
@@ -413,11 +421,12 @@ void AgentActionsAreInSpace(const Registry&, const PluginEntry& entry) {
       const auto obs = RandomObservations(c, agent->num_envs(), rng);
       for (bool deterministic : {false, true}) {
         agent->Act(obs, deterministic, actions);
-        Expect(actions.cols() == obs.cols(), std::string(c.label) + ": one action per column expected");
+        Expect(actions.cols() == obs.cols(),
+               std::string(c.label) + ": one action per column expected");
         for (Eigen::Index i = 0; i < actions.cols(); ++i) {
-          Expect(Contains(c.action_space, actions.col(i)),
-                 std::string(c.label) + ": action " + Vec(actions.col(i)) + " not in " +
-                     Describe(c.action_space));
+          Expect(Contains(c.action_space, actions.col(i)), std::string(c.label) + ": action " +
+                                                               Vec(actions.col(i)) + " not in " +
+                                                               Describe(c.action_space));
         }
       }
     }
@@ -475,7 +484,8 @@ void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry) {
       const std::vector<bool> terminated(envs, t % 17 == 16), truncated(envs, false);
       if (agent->Observe({obs, actions, rewards, next, terminated, truncated})) {
         for (const auto& m : agent->Update()) {
-          Expect(std::isfinite(m.value), std::string(c.label) + ": metric '" + m.name + "' is not finite");
+          Expect(std::isfinite(m.value),
+                 std::string(c.label) + ": metric '" + m.name + "' is not finite");
         }
         updated = true;
       }
@@ -484,7 +494,8 @@ void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry) {
     if (!updated) {
       // An agent that never asks for an update (a non-learner) must still answer one.
       for (const auto& m : agent->Update()) {
-        Expect(std::isfinite(m.value), std::string(c.label) + ": metric '" + m.name + "' is not finite");
+        Expect(std::isfinite(m.value),
+               std::string(c.label) + ": metric '" + m.name + "' is not finite");
       }
     }
   }
@@ -545,7 +556,8 @@ std::vector<Check> ChecksFor(PluginKind kind) {
             EnvSignalsAreUsable},
            {"signal-coordinates", "a signal's generalized coordinate moves it one to one",
             EnvSignalCoordinatesMoveTheirSignal},
-           {"generalized-state-round-trip", "a written generalized state reads back and steps alike",
+           {"generalized-state-round-trip",
+            "a written generalized state reads back and steps alike",
             EnvGeneralizedStateRoundTrips}});
       break;
     case PluginKind::kAgent:

@@ -45,8 +45,8 @@ const char* PluginKindName(PluginKind kind) {
 }
 
 std::optional<PluginKind> ParsePluginKind(const std::string& name) {
-  for (PluginKind k : {PluginKind::kEnv, PluginKind::kAgent, PluginKind::kBoundary,
-                       PluginKind::kIntervention}) {
+  for (PluginKind k :
+       {PluginKind::kEnv, PluginKind::kAgent, PluginKind::kBoundary, PluginKind::kIntervention}) {
     if (name == PluginKindName(k)) return k;
   }
   return std::nullopt;

@@ -94,8 +94,7 @@ std::string ParamSpec::AllowedText() const {
       break;
   }
   auto num = [&](double v) {
-    return type == ParamType::kInt ? std::to_string(static_cast<std::int64_t>(v))
-                                   : FormatDouble(v);
+    return type == ParamType::kInt ? std::to_string(static_cast<std::int64_t>(v)) : FormatDouble(v);
   };
   if (min && max) return "[" + num(*min) + ", " + num(*max) + "]";
   if (min) return ">= " + num(*min);
@@ -139,9 +138,7 @@ const T& As(const ParamValue& v, const std::string& key, const char* wanted) {
 }
 }  // namespace
 
-bool ParamValues::GetBool(const std::string& key) const {
-  return As<bool>(Get(key), key, "bool");
-}
+bool ParamValues::GetBool(const std::string& key) const { return As<bool>(Get(key), key, "bool"); }
 std::int64_t ParamValues::GetInt(const std::string& key) const {
   return As<std::int64_t>(Get(key), key, "int");
 }
@@ -343,8 +340,8 @@ ParamValues ParamSchema::Resolve(const std::string& who, const Settings& setting
           best = s.key;
         }
       }
-      std::string msg = who + ": unknown parameter " + Quoted(key) + "; known: " +
-                        (known.empty() ? std::string("(none)") : Join(known, ", "));
+      std::string msg = who + ": unknown parameter " + Quoted(key) +
+                        "; known: " + (known.empty() ? std::string("(none)") : Join(known, ", "));
       if (!best.empty()) msg += " (did you mean " + Quoted(best) + "?)";
       throw ParamError(msg);
     }

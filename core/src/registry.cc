@@ -174,9 +174,9 @@ std::optional<LoadProblem> Registry::TryAdd(const fs::path& given) {
     std::ostringstream msg;
     msg << CannotLoad(file) << "built for Spotter ABI " << stamp->abi_version << " (SDK "
         << StampSdkVersion(*stamp) << ", PluginInfo " << stamp->info_size << " bytes, align "
-        << stamp->info_align << "); this host uses ABI " << kAbiVersion << " (SDK "
-        << kSdkVersion << ", PluginInfo " << sizeof(PluginInfo) << " bytes, align "
-        << alignof(PluginInfo) << "); rebuild the plugin against the installed SDK";
+        << stamp->info_align << "); this host uses ABI " << kAbiVersion << " (SDK " << kSdkVersion
+        << ", PluginInfo " << sizeof(PluginInfo) << " bytes, align " << alignof(PluginInfo)
+        << "); rebuild the plugin against the installed SDK";
     return LoadProblem{file, msg.str()};
   }
 
@@ -211,9 +211,9 @@ std::optional<LoadProblem> Registry::TryAdd(const fs::path& given) {
   // 5. One (kind, name), one file.
   for (const auto& e : entries_) {
     if (e->kind == entry->kind && e->name == entry->name) {
-      const std::string msg = Who(entry->kind, entry->name) + " is provided by two files: " +
-                              Quoted(e->file) + " and " + Quoted(file) +
-                              "; remove one of them from the plugin path";
+      const std::string msg = Who(entry->kind, entry->name) +
+                              " is provided by two files: " + Quoted(e->file) + " and " +
+                              Quoted(file) + "; remove one of them from the plugin path";
       conflicts_.push_back({{entry->kind, entry->name}, msg});
       return LoadProblem{file, msg};
     }

@@ -45,7 +45,10 @@ Box::Box(Eigen::VectorXd low_in, Eigen::VectorXd high_in, Dtype dtype_in)
 
 Box::Box(Eigen::VectorXd low_in, Eigen::VectorXd high_in, std::vector<std::int64_t> shape_in,
          Dtype dtype_in)
-    : low(std::move(low_in)), high(std::move(high_in)), shape(std::move(shape_in)), dtype(dtype_in) {
+    : low(std::move(low_in)),
+      high(std::move(high_in)),
+      shape(std::move(shape_in)),
+      dtype(dtype_in) {
   CheckBounds(low, high);
   SPOTTER_THROW_UNLESS(Product(shape) == low.size(), Error,
                        "Box: shape holds " + std::to_string(Product(shape)) +
@@ -53,7 +56,8 @@ Box::Box(Eigen::VectorXd low_in, Eigen::VectorXd high_in, std::vector<std::int64
 }
 
 Discrete::Discrete(std::int64_t n_in, std::int64_t start_in) : n(n_in), start(start_in) {
-  SPOTTER_THROW_UNLESS(n > 0, Error, "Discrete: n must be positive (got " + std::to_string(n) + ")");
+  SPOTTER_THROW_UNLESS(n > 0, Error,
+                       "Discrete: n must be positive (got " + std::to_string(n) + ")");
 }
 
 Eigen::Index FlatSize(const Space& space) {
@@ -94,8 +98,8 @@ void SampleInto(const Space& space, Rng& rng, Eigen::VectorXd& out) {
   }
   const auto& d = std::get<Discrete>(space);
   out.resize(1);
-  out[0] = static_cast<double>(d.start + static_cast<std::int64_t>(
-                                             rng.UniformInt(static_cast<std::uint64_t>(d.n))));
+  out[0] = static_cast<double>(
+      d.start + static_cast<std::int64_t>(rng.UniformInt(static_cast<std::uint64_t>(d.n))));
 }
 
 Eigen::VectorXd Sample(const Space& space, Rng& rng) {

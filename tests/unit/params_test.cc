@@ -43,9 +43,12 @@ TEST(Params, DefaultsComeInDeclarationOrder) {
 }
 
 TEST(Params, SettingsOverrideDefaultsAndLaterOnesWin) {
-  const auto values = RingLike().Resolve(
-      "x", {{"limit", "10.8"}, {"steps", "3"}, {"verbose", "true"}, {"limit", "6"},
-            {"activation", "relu"}, {"penalty", "-1e1"}});
+  const auto values = RingLike().Resolve("x", {{"limit", "10.8"},
+                                               {"steps", "3"},
+                                               {"verbose", "true"},
+                                               {"limit", "6"},
+                                               {"activation", "relu"},
+                                               {"penalty", "-1e1"}});
   EXPECT_DOUBLE_EQ(values.GetDouble("limit"), 6.0);
   EXPECT_EQ(values.GetInt("steps"), 3);
   EXPECT_TRUE(values.GetBool("verbose"));
@@ -62,8 +65,9 @@ TEST(Params, UnknownKeyListsKnownKeysAndSuggestsTheNearest) {
 }
 
 TEST(Params, OutOfRangeNamesValueRangeAndUnit) {
-  EXPECT_THAT(ErrorOf(RingLike(), {{"limit", "120"}}),
-              HasSubstr("boundary 'ring-angle': parameter 'limit' = '120' is out of range [0, 90] deg"));
+  EXPECT_THAT(
+      ErrorOf(RingLike(), {{"limit", "120"}}),
+      HasSubstr("boundary 'ring-angle': parameter 'limit' = '120' is out of range [0, 90] deg"));
   EXPECT_THAT(ErrorOf(RingLike(), {{"penalty", "3"}}),
               HasSubstr("parameter 'penalty' = '3' is out of range <= 0"));
   EXPECT_THAT(ErrorOf(RingLike(), {{"steps", "0"}}),

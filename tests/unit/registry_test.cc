@@ -90,7 +90,8 @@ TEST(Registry, ThrowingFactoryIsAnErrorNamingTheFile) {
   } catch (const PluginError& e) {
     EXPECT_THAT(e.what(), HasSubstr("boundary 'fixture-throws'"));
     EXPECT_THAT(e.what(), HasSubstr("throwing_factory.so"));
-    EXPECT_THAT(e.what(), HasSubstr("constructor failed: fixture: deliberately broken constructor"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("constructor failed: fixture: deliberately broken constructor"));
   }
 }
 
@@ -109,7 +110,8 @@ TEST(Registry, OneBadFileDoesNotStopTheOthersAndEachIsReported) {
 TEST(Registry, SameNameFromTwoFilesNamesBoth) {
   Registry registry;
   registry.AddFolder(kFixtures);
-  const auto a = (kFixtures / "duplicate_a.so").string(), b = (kFixtures / "duplicate_b.so").string();
+  const auto a = (kFixtures / "duplicate_a.so").string(),
+             b = (kFixtures / "duplicate_b.so").string();
   const auto problem = ProblemFor(registry, "duplicate_b.so");
   EXPECT_THAT(problem, HasSubstr("boundary 'fixture-duplicate' is provided by two files"));
   EXPECT_THAT(problem, HasSubstr(a));

@@ -48,8 +48,8 @@ TEST(Space, SamplesAreInsideSeededAndDifferBySeed) {
 }
 
 TEST(Space, Float32SamplesAreFloatRepresentable) {
-  const Space box = Box(Eigen::VectorXd::Constant(4, -0.3), Eigen::VectorXd::Constant(4, 0.3),
-                        Dtype::kFloat32);
+  const Space box =
+      Box(Eigen::VectorXd::Constant(4, -0.3), Eigen::VectorXd::Constant(4, 0.3), Dtype::kFloat32);
   Rng rng(1);
   for (int i = 0; i < 100; ++i) {
     const auto x = Sample(box, rng);

@@ -34,11 +34,11 @@ struct SPOTTER_API ParamSpec {
   std::string key;
   ParamType type = ParamType::kDouble;
   ParamValue default_value;
-  std::optional<double> min;          ///< Inclusive lower bound (kInt, kDouble).
-  std::optional<double> max;          ///< Inclusive upper bound (kInt, kDouble).
-  std::vector<std::string> choices;   ///< Allowed values (kChoice).
-  std::string unit;                   ///< SI unit or "" (for example "deg", "N", "s").
-  std::string doc;                    ///< One line.
+  std::optional<double> min;         ///< Inclusive lower bound (kInt, kDouble).
+  std::optional<double> max;         ///< Inclusive upper bound (kInt, kDouble).
+  std::vector<std::string> choices;  ///< Allowed values (kChoice).
+  std::string unit;                  ///< SI unit or "" (for example "deg", "N", "s").
+  std::string doc;                   ///< One line.
 
   /// "[0, 90]", ">= 1", "<= 0", "tanh|relu", "true|false", "any" or "non-empty".
   std::string AllowedText() const;
@@ -82,12 +82,11 @@ SPOTTER_API std::pair<std::string, std::string> SplitSetting(const std::string& 
 class SPOTTER_API ParamSchema {
  public:
   ParamSchema& Bool(std::string key, bool default_value, std::string doc);
-  ParamSchema& Int(std::string key, std::int64_t default_value, std::string unit,
-                   std::string doc);
+  ParamSchema& Int(std::string key, std::int64_t default_value, std::string unit, std::string doc);
   ParamSchema& Double(std::string key, double default_value, std::string unit, std::string doc);
   ParamSchema& String(std::string key, std::string default_value, std::string doc);
-  ParamSchema& Choice(std::string key, std::string default_value,
-                      std::vector<std::string> choices, std::string doc);
+  ParamSchema& Choice(std::string key, std::string default_value, std::vector<std::string> choices,
+                      std::string doc);
   /// Bounds for the parameter declared last (inclusive).
   ParamSchema& Range(double min, double max);
   ParamSchema& Min(double min);

@@ -91,31 +91,30 @@ void Destroy(void* object) {
 
 /// Registers `Class` as the plugin of this library. `Kind` is one of kEnv, kAgent, kBoundary,
 /// kIntervention; `Name`, `Version` and `Summary` are string literals.
-#define SPOTTER_PLUGIN(Class, Kind, Name, Version, Summary)                                    \
-  static_assert(std::is_base_of_v<                                                             \
-                    ::spotter::KindInterface<::spotter::PluginKind::Kind>::type, Class>,       \
-                "SPOTTER_PLUGIN: " #Class " must derive from the interface of kind " #Kind);   \
-  static_assert(std::is_constructible_v<Class, const ::spotter::ParamValues&>,                 \
-                "SPOTTER_PLUGIN: " #Class " needs a constructor taking const ParamValues&");   \
-  static_assert(std::is_same_v<decltype(&Class::Schema), ::spotter::ParamSchema (*)()>,        \
-                "SPOTTER_PLUGIN: " #Class " needs 'static spotter::ParamSchema Schema()'");    \
-  namespace spotter_plugin_detail {                                                            \
-  const ::spotter::AbiStamp spotter_stamp = {::spotter::kAbiVersion,                           \
-                                             sizeof(::spotter::PluginInfo),                    \
-                                             alignof(::spotter::PluginInfo),                   \
-                                             SPOTTER_SDK_VERSION};                             \
-  const ::spotter::PluginInfo* spotter_info() {                                                \
-    static const ::spotter::PluginInfo info = {                                                \
-        ::spotter::PluginKind::Kind,                                                           \
-        Name,                                                                                  \
-        Version,                                                                               \
-        Summary,                                                                               \
-        SPOTTER_SDK_VERSION,                                                                   \
-        &Class::Schema,                                                                        \
-        &::spotter::plugin_detail::Create<Class, ::spotter::PluginKind::Kind>,                 \
-        &::spotter::plugin_detail::Destroy<::spotter::PluginKind::Kind>};                      \
-    return &info;                                                                              \
-  }                                                                                            \
-  BOOST_DLL_ALIAS_SECTIONED(spotter_plugin_detail::spotter_stamp, spotter_abi, spotter)        \
-  BOOST_DLL_ALIAS_SECTIONED(spotter_plugin_detail::spotter_info, spotter_plugin_info, spotter) \
+#define SPOTTER_PLUGIN(Class, Kind, Name, Version, Summary)                                        \
+  static_assert(                                                                                   \
+      std::is_base_of_v<::spotter::KindInterface<::spotter::PluginKind::Kind>::type, Class>,       \
+      "SPOTTER_PLUGIN: " #Class " must derive from the interface of kind " #Kind);                 \
+  static_assert(std::is_constructible_v<Class, const ::spotter::ParamValues&>,                     \
+                "SPOTTER_PLUGIN: " #Class " needs a constructor taking const ParamValues&");       \
+  static_assert(std::is_same_v<decltype(&Class::Schema), ::spotter::ParamSchema (*)()>,            \
+                "SPOTTER_PLUGIN: " #Class " needs 'static spotter::ParamSchema Schema()'");        \
+  namespace spotter_plugin_detail {                                                                \
+  const ::spotter::AbiStamp spotter_stamp = {::spotter::kAbiVersion,                               \
+                                             sizeof(::spotter::PluginInfo),                        \
+                                             alignof(::spotter::PluginInfo), SPOTTER_SDK_VERSION}; \
+  const ::spotter::PluginInfo* spotter_info() {                                                    \
+    static const ::spotter::PluginInfo info = {                                                    \
+        ::spotter::PluginKind::Kind,                                                               \
+        Name,                                                                                      \
+        Version,                                                                                   \
+        Summary,                                                                                   \
+        SPOTTER_SDK_VERSION,                                                                       \
+        &Class::Schema,                                                                            \
+        &::spotter::plugin_detail::Create<Class, ::spotter::PluginKind::Kind>,                     \
+        &::spotter::plugin_detail::Destroy<::spotter::PluginKind::Kind>};                          \
+    return &info;                                                                                  \
+  }                                                                                                \
+  BOOST_DLL_ALIAS_SECTIONED(spotter_plugin_detail::spotter_stamp, spotter_abi, spotter)            \
+  BOOST_DLL_ALIAS_SECTIONED(spotter_plugin_detail::spotter_info, spotter_plugin_info, spotter)     \
   }

@@ -44,7 +44,8 @@ void RandomAgent::Save(const std::filesystem::path& dir) const {
   out << st.has_spare_normal << '\n';
   out.precision(17);
   out << st.spare_normal << '\n';
-  if (!out) throw Error("agent 'random': cannot write '" + (dir / "random_agent.txt").string() + "'");
+  if (!out)
+    throw Error("agent 'random': cannot write '" + (dir / "random_agent.txt").string() + "'");
 }
 
 void RandomAgent::Load(const std::filesystem::path& dir) {

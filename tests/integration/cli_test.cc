@@ -1,0 +1,253 @@
+// The `spotter` command line end to end: the real binary, the real plugins.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct Output {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path Scratch() {
+  static const fs::path dir = [] {
+    auto d = fs::path(::testing::TempDir()) / ("spotter-cli-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+/// Runs `spotter ARGS` through the shell; stdout and stderr are captured apart.
+Output Spotter(const std::string& args) {
+  const fs::path out = Scratch() / "stdout", err = Scratch() / "stderr";
+  const std::string cmd = std::string("'") + SPOTTER_CLI + "' " + args + " >'" + out.string() +
+                          "' 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  Output o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  o.out = Slurp(out);
+  o.err = Slurp(err);
+  return o;
+}
+
+int Lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+std::vector<std::string> SplitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(Cli, ListShowsBuiltInPluginsWithVersionsAndFiles) {
+  const auto o = Spotter("list");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("cartpole"));
+  EXPECT_THAT(o.out, HasSubstr("random"));
+  EXPECT_THAT(o.out, HasSubstr("libspotter-env-cartpole.so"));
+  EXPECT_THAT(o.out, HasSubstr("libspotter-agent-random.so"));
+  EXPECT_THAT(o.out, HasSubstr("1.0.0"));
+  EXPECT_EQ(o.err, "");
+}
+
+TEST(Cli, ListFiltersByKindAndPrintsJson) {
+  const auto o = Spotter("list --kind env --json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  ASSERT_TRUE(j.is_array());
+  for (const auto& item : j) EXPECT_EQ(item["kind"], "env");
+  bool cartpole = false;
+  for (const auto& item : j) cartpole = cartpole || item["name"] == "cartpole";
+  EXPECT_TRUE(cartpole);
+  const auto bad = Spotter("list --kind widget");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--kind 'widget' is not a plugin kind; allowed: env, agent"));
+}
+
+TEST(Cli, DescribeCartpolePrintsItsParametersSpacesAndSignals) {
+  const auto o = Spotter("describe cartpole");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("cartpole 1.0.0  (env)"));
+  EXPECT_THAT(o.out, HasSubstr("max_episode_steps"));
+  EXPECT_THAT(o.out, HasSubstr("force_mag"));
+  EXPECT_THAT(o.out, HasSubstr("Discrete(2)"));
+  EXPECT_THAT(o.out, HasSubstr("pole_angle (rad)"));
+  EXPECT_THAT(o.out, HasSubstr("cart_position (m)"));
+  const auto j = nlohmann::json::parse(Spotter("describe cartpole --json").out);
+  EXPECT_EQ(j["name"], "cartpole");
+  EXPECT_EQ(j["env"]["action_space"], "Discrete(2)");
+  EXPECT_EQ(j["env"]["max_episode_steps"], 500);
+  EXPECT_FALSE(j["parameters"].empty());
+}
+
+TEST(Cli, DescribeUnknownIsOneLineExitTwo) {
+  const auto o = Spotter("describe nope");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(Lines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("no plugin named 'nope'; available: cartpole, random"));
+}
+
+TEST(Cli, EveryPluginReadmeHoldsTheTableDescribeGenerates) {
+  const fs::path plugins = fs::path(SPOTTER_SOURCE_DIR) / "plugins";
+  int checked = 0;
+  for (const auto& kind_dir : fs::directory_iterator(plugins)) {
+    if (!kind_dir.is_directory()) continue;
+    for (const auto& dir : fs::directory_iterator(kind_dir.path())) {
+      if (!fs::exists(dir.path() / "CMakeLists.txt")) continue;
+      const std::string name = dir.path().filename().string();
+      const auto o = Spotter("describe " + name + " --markdown");
+      ASSERT_EQ(o.code, 0) << name << ": " << o.err;
+      ASSERT_TRUE(fs::exists(dir.path() / "README.md")) << name << " has no README.md";
+      EXPECT_THAT(Slurp(dir.path() / "README.md"), HasSubstr(o.out))
+          << dir.path() / "README.md"
+          << " is out of date; regenerate its table with: spotter "
+          << "describe " << name << " --markdown";
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 2);
+}
+
+TEST(Cli, RolloutCsvHasTheDocumentedShape) {
+  const auto o = Spotter("rollout --env cartpole --agent random --seed 7 --episodes 3 --csv -");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto lines = SplitLines(o.out);
+  ASSERT_GT(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "episode,step,obs_0,obs_1,obs_2,obs_3,action_0,reward,terminated,truncated");
+  // Rows: episodes 0..2, steps counting from 0, the end flagged on each episode's last row only.
+  int episode = 0, step = 0, ends = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    std::vector<std::string> cells;
+    std::stringstream row(lines[i]);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 10u) << lines[i];
+    EXPECT_EQ(std::stoi(cells[0]), episode) << lines[i];
+    EXPECT_EQ(std::stoi(cells[1]), step) << lines[i];
+    EXPECT_TRUE(cells[6] == "0" || cells[6] == "1") << lines[i];
+    EXPECT_EQ(cells[7], "1") << lines[i];
+    const bool end = cells[8] == "1" || cells[9] == "1";
+    if (end) {
+      ++ends;
+      ++episode;
+      step = 0;
+    } else {
+      ++step;
+    }
+  }
+  EXPECT_EQ(ends, 3);
+  EXPECT_EQ(Lines(o.err), 3) << "one summary line per episode on stderr";
+}
+
+TEST(Cli, RolloutIsByteIdenticalForTheSameSeedAndDiffersForAnother) {
+  const std::string base = "rollout --env cartpole --agent random --episodes 3 --csv - ";
+  const auto a = Spotter(base + "--seed 7"), b = Spotter(base + "--seed 7"),
+             c = Spotter(base + "--seed 8");
+  ASSERT_EQ(a.code, 0);
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+}
+
+TEST(Cli, RolloutToAFileWritesWhatStdoutWouldShow) {
+  const fs::path file = Scratch() / "rollout.csv";
+  const auto o =
+      Spotter("rollout --env cartpole --seed 3 --episodes 2 --csv '" + file.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("episode 1: return"));
+  EXPECT_EQ(Slurp(file), Spotter("rollout --env cartpole --seed 3 --episodes 2 --csv -").out);
+}
+
+TEST(Cli, EnvParametersReachTheEnv) {
+  const auto o = Spotter("rollout --env cartpole --seed 1 --set env.max_episode_steps=4 --csv -");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto lines = SplitLines(o.out);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_THAT(lines[4], ::testing::EndsWith(",0,1"));
+}
+
+struct BadInput {
+  const char* args;
+  const char* expected;
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << "spotter " << b.args; }
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithOneLineNamingTheProblem) {
+  const auto o = Spotter(GetParam().args);
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_EQ(Lines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr(GetParam().expected));
+  EXPECT_EQ(o.out, "");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(
+        BadInput{"rollout --env nope", "no env named 'nope'; available envs: cartpole"},
+        BadInput{"rollout --env cartpole --agent nope",
+                 "no agent named 'nope'; available agents: random"},
+        BadInput{"rollout --env cartpole --set env.nope=1",
+                 "env 'cartpole': unknown parameter 'nope'; known: "},
+        BadInput{"rollout --env cartpole --set env.max_episode_steps=0",
+                 "env 'cartpole': parameter 'max_episode_steps' = '0' is out of range [1, "},
+        BadInput{"rollout --env cartpole --set env.force_mag=strong",
+                 "env 'cartpole': parameter 'force_mag' = 'strong' is not a number"},
+        BadInput{"rollout --env cartpole --set agent.num_envs=0",
+                 "agent 'random': parameter 'num_envs' = '0' is out of range [1, 1024]"},
+        BadInput{"rollout --env cartpole --set boundary.limit=3",
+                 "prefix 'boundary' is not used by this command; allowed: env.KEY, agent.KEY"},
+        BadInput{"rollout --env cartpole --set limit=3", "is not PREFIX.KEY=VALUE"},
+        BadInput{"rollout --env cartpole --episodes 0", "--episodes 0 must be at least 1"},
+        BadInput{"rollout --env cartpole --seed minus", "--seed"},
+        BadInput{"rollout", "the option '--env' is required"},
+        BadInput{"rollout --env cartpole --bogus", "unrecognised option '--bogus'"},
+        BadInput{"frobnicate", "unknown command 'frobnicate'"},
+        BadInput{"list --plugin-path /no/such/plugin.so",
+                 "cannot load plugin '/no/such/plugin.so': no such file"},
+        BadInput{"rollout --env cartpole --csv /no/such/folder/x.csv",
+                 "cannot write '/no/such/folder/x.csv'"}));
+
+TEST(Cli, HelpOnEveryCommand) {
+  for (const char* command : {"", "list ", "describe ", "rollout "}) {
+    const auto o = Spotter(std::string(command) + "--help");
+    EXPECT_EQ(o.code, 0) << command;
+    EXPECT_THAT(o.out, HasSubstr("usage: spotter")) << command;
+  }
+}
+
+TEST(Cli, BrokenPluginsInAPluginFolderAreReportedAndTheGoodOneLoads) {
+  const auto o = Spotter(std::string("list --plugin-path '") + SPOTTER_FIXTURE_DIR + "'");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("fixture-good"));
+  EXPECT_THAT(o.err, HasSubstr("built for Spotter ABI 99"));
+  EXPECT_THAT(o.err, HasSubstr("not a shared library"));
+  EXPECT_THAT(o.out, HasSubstr("cartpole"));
+  const auto bad =
+      Spotter(std::string("list --plugin-path '") + SPOTTER_FIXTURE_DIR + "/abi_newer.so'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("rebuild the plugin against the installed SDK"));
+}
+
+}  // namespace
