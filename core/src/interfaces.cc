@@ -22,6 +22,10 @@ Agent::~Agent() = default;
 Boundary::~Boundary() = default;
 Intervention::~Intervention() = default;
 
+void Env::LoadState(const std::string& /*in*/) {
+  throw ContractError("this env cannot restore a saved state (it does not implement SaveState)");
+}
+
 int Env::FindSignal(const std::string& name) const {
   const auto& all = signals();
   for (std::size_t i = 0; i < all.size(); ++i) {

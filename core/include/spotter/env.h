@@ -14,6 +14,7 @@
 // - Signals are read on the current state, between steps. Observe() rewrites the observation
 //   from the current state (needed after a generalized-state write).
 // - An Env is used by one thread at a time.
+// - SaveState()/LoadState() are optional; an env that has them can be checkpointed mid-episode.
 #pragma once
 
 #include <Eigen/Core>
@@ -92,6 +93,14 @@ class SPOTTER_API Env {
   const GeneralizedState* generalized_state() const {
     return const_cast<Env*>(this)->generalized_state();
   }
+
+  /// Writes everything that decides the env's future (physics state bit for bit, step count,
+  /// random stream) so that LoadState() on an instance with the same parameters continues
+  /// identically; this is what makes an interrupted training resume exactly. Returns false if
+  /// the env cannot do it (the default).
+  virtual bool SaveState(std::string& out) const { return (void)out, false; }
+  /// Restores what SaveState() wrote. @throws Error if `in` is not such a state.
+  virtual void LoadState(const std::string& in);
 
   /// Index of the signal named `name` in signals(), or -1.
   int FindSignal(const std::string& name) const;
