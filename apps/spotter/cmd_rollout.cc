@@ -64,7 +64,7 @@ int RunRollout(const std::vector<std::string>& args) {
   auto agent = registry->Create<PluginKind::kAgent>(agent_name, settings.agent);
   const Space& obs_space = env->observation_space();
   const Space& act_space = env->action_space();
-  agent->Initialize(obs_space, act_space, DeriveSeed(seed, 1));
+  agent->Initialize({obs_space, act_space, DeriveSeed(seed, 1)});
   const bool deterministic = vm.count("deterministic") > 0;
 
   std::unique_ptr<AtomicFile> file;

@@ -401,7 +401,7 @@ std::vector<AgentCase> AgentCases() {
 PluginPtr<Agent> MakeAgent(const PluginEntry& entry, const AgentCase& c, std::uint64_t seed) {
   auto agent = Registry::CreateFrom<PluginKind::kAgent>(
       entry, entry.schema.Resolve(Who(entry.kind, entry.name), {}));
-  agent->Initialize(c.observation_space, c.action_space, seed);
+  agent->Initialize({c.observation_space, c.action_space, seed, 100000, 1});
   return agent;
 }
 

@@ -1,7 +1,8 @@
 // The agent interface.
 //
 // Contract:
-// - Initialize() is called once, before anything else, with the env's spaces and a seed.
+// - Initialize() is called once, before anything else, with the env's spaces, a seed and the
+//   planned length of the training.
 // - The trainer runs num_envs() env instances side by side. Act() takes their observations as
 //   the columns of a matrix and writes one action per column, each inside the action space.
 // - Observe() hands back what followed: the action the agent *proposed* (not what a boundary
@@ -24,6 +25,15 @@
 
 namespace spotter {
 
+/// What an agent learns about its task before the first step.
+struct AgentSetup {
+  Space observation_space;
+  Space action_space;
+  std::uint64_t seed = 0;        ///< Seeds every random choice of the agent.
+  std::int64_t total_steps = 0;  ///< Planned env steps of the training, for schedules; 0: unknown.
+  int threads = 1;               ///< CPU threads the agent may use.
+};
+
 /// A named scalar reported by Update() ("losses/policy_loss", ...).
 struct Metric {
   std::string name;
@@ -44,8 +54,7 @@ class SPOTTER_API Agent {
  public:
   virtual ~Agent();
 
-  virtual void Initialize(const Space& observation_space, const Space& action_space,
-                          std::uint64_t seed) = 0;
+  virtual void Initialize(const AgentSetup& setup) = 0;
   /// Env instances this agent wants stepped in parallel.
   virtual int num_envs() const { return 1; }
   /// Chooses actions; `deterministic` acts with the mode of the policy (evaluation).

@@ -14,10 +14,9 @@ ParamSchema RandomAgent::Schema() {
 RandomAgent::RandomAgent(const ParamValues& values)
     : num_envs_(static_cast<int>(values.GetInt("num_envs"))) {}
 
-void RandomAgent::Initialize(const Space& /*observation_space*/, const Space& action_space,
-                             std::uint64_t seed) {
-  action_space_ = action_space;
-  rng_.Seed(seed);
+void RandomAgent::Initialize(const AgentSetup& setup) {
+  action_space_ = setup.action_space;
+  rng_.Seed(setup.seed);
 }
 
 void RandomAgent::Act(const Eigen::MatrixXd& observations, bool /*deterministic*/,

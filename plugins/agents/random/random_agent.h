@@ -15,8 +15,7 @@ class RandomAgent final : public Agent {
   static ParamSchema Schema();
   explicit RandomAgent(const ParamValues& values);
 
-  void Initialize(const Space& observation_space, const Space& action_space,
-                  std::uint64_t seed) override;
+  void Initialize(const AgentSetup& setup) override;
   int num_envs() const override { return num_envs_; }
   void Act(const Eigen::MatrixXd& observations, bool deterministic,
            Eigen::MatrixXd& actions) override;

@@ -12,7 +12,8 @@ class RandomAgentTest : public ::testing::Test {
   void SetUp() override { registry_.AddFile(SPOTTER_PLUGIN_FILE); }
   PluginPtr<Agent> Make(const Space& action_space, std::uint64_t seed, Settings settings = {}) {
     auto agent = registry_.Create<PluginKind::kAgent>("random", settings);
-    agent->Initialize(Box(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)), action_space, seed);
+    agent->Initialize(
+        {Box(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Ones(2)), action_space, seed});
     return agent;
   }
   Registry registry_;
