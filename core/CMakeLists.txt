@@ -1,5 +1,6 @@
 add_library(spotter_core SHARED
   src/conformance.cc
+  src/guard.cc
   src/interfaces.cc
   src/io.cc
   src/params.cc

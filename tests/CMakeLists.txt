@@ -39,3 +39,6 @@ target_compile_definitions(cli_tests PRIVATE
   SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")
 add_dependencies(cli_tests spotter ${fixture_targets})
 gtest_discover_tests(cli_tests TEST_PREFIX "cli." DISCOVERY_MODE PRE_TEST)
+
+# Formatting is part of the tests.
+add_test(NAME style.clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

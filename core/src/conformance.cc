@@ -380,6 +380,49 @@ void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry) {
   throw Failed("SetState() with a wrong-sized qpos did not throw");
 }
 
+void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry) {
+  auto a = MakeEnv(entry), b = MakeEnv(entry);
+  Rng rng(10);
+  Eigen::VectorXd obs, obs_b, action;
+  StepResult result;
+  a->Reset(10, obs);
+  b->Reset(11, obs_b);
+  // Run `a` into the middle of some episode, then copy its state into `b`.
+  for (int t = 0; t < 137; ++t) {
+    SampleInto(a->action_space(), rng, action);
+    a->Step(action, result);
+    if (result.terminated || result.truncated) a->Reset(std::nullopt, obs);
+  }
+  std::string state;
+  if (!a->SaveState(state)) throw Skipped("the env cannot save its state; resume is not exact");
+  b->LoadState(state);
+  a->Observe(obs);
+  b->Observe(obs_b);
+  Expect(obs == obs_b,
+         "after LoadState() the observation differs: " + Vec(obs) + " vs " + Vec(obs_b));
+  // Both continue bit for bit, through episode ends and unseeded resets.
+  StepResult rb;
+  for (int t = 0; t < 400; ++t) {
+    SampleInto(a->action_space(), rng, action);
+    a->Step(action, result);
+    b->Step(action, rb);
+    Expect(result.observation == rb.observation && result.reward == rb.reward &&
+               result.terminated == rb.terminated && result.truncated == rb.truncated,
+           "the restored env diverged at step " + std::to_string(t) + " after the load");
+    if (result.terminated || result.truncated) {
+      a->Reset(std::nullopt, obs);
+      b->Reset(std::nullopt, obs_b);
+      Expect(obs == obs_b, "the restored env reset differently (random stream not restored)");
+    }
+  }
+  try {
+    b->LoadState("garbage");
+  } catch (const Error&) {
+    return;
+  }
+  throw Failed("LoadState() of garbage did not throw");
+}
+
 // ---- agents ------------------------------------------------------------------------------------
 
 struct AgentCase {
@@ -558,7 +601,9 @@ std::vector<Check> ChecksFor(PluginKind kind) {
             EnvSignalCoordinatesMoveTheirSignal},
            {"generalized-state-round-trip",
             "a written generalized state reads back and steps alike",
-            EnvGeneralizedStateRoundTrips}});
+            EnvGeneralizedStateRoundTrips},
+           {"saved-state-continues", "a state saved mid-episode and loaded continues bit for bit",
+            EnvSavedStateContinuesIdentically}});
       break;
     case PluginKind::kAgent:
       add({{"actions-in-space", "actions lie in Discrete and Box action spaces",

@@ -117,9 +117,13 @@ void Clip(const Space& space, Eigen::VectorXd& value) {
 std::string Describe(const Space& space) {
   std::ostringstream out;
   if (const auto* box = std::get_if<Box>(&space)) {
+    const bool f32 = box->dtype == Dtype::kFloat32;
     auto list = [&](const Eigen::VectorXd& v) {
       out << '[';
-      for (Eigen::Index i = 0; i < v.size(); ++i) out << (i ? ", " : "") << FormatDouble(v[i]);
+      for (Eigen::Index i = 0; i < v.size(); ++i) {
+        out << (i ? ", " : "")
+            << (f32 ? FormatFloat(static_cast<float>(v[i])) : FormatDouble(v[i]));
+      }
       out << ']';
     };
     out << "Box(low=";

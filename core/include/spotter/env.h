@@ -11,7 +11,12 @@
 //   Both may be true on the same step. Calling Step() after either, without Reset(), throws
 //   ContractError.
 // - Observations are values: the env never keeps a reference to what it wrote.
-// - Signals are read on the current state, between steps. Observe() rewrites the observation
+// - Step() before the first Reset() throws ContractError. An env never seeded draws its first
+//   reset from seed 0.
+// - Signals are read on the current state, between steps. A signal index outside signals() or a
+//   direction other than -1/+1 is a ContractError. Generalized-state writes move the physics
+//   only; they leave the episode's step count and end flag alone. Hinge coordinates may read
+//   back wrapped to (-pi, pi]. Observe() rewrites the observation
 //   from the current state (needed after a generalized-state write).
 // - An Env is used by one thread at a time.
 // - SaveState()/LoadState() are optional; an env that has them can be checkpointed mid-episode.
