@@ -5,7 +5,8 @@ add_library(spotter_core SHARED
   src/io.cc
   src/params.cc
   src/registry.cc
-  src/space.cc)
+  src/space.cc
+  src/trainer.cc)
 add_library(Spotter::core ALIAS spotter_core)
 set_target_properties(spotter_core PROPERTIES OUTPUT_NAME spotter_core)
 target_include_directories(spotter_core PUBLIC
@@ -13,4 +14,4 @@ target_include_directories(spotter_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(spotter_core
   PUBLIC Eigen3::Eigen spotter_boost_dll
-  PRIVATE spotter_warnings)
+  PRIVATE spotter_warnings nlohmann_json::nlohmann_json)

@@ -49,5 +49,7 @@ PrefixedSettings SplitSettings(const std::vector<std::string>& sets,
 int RunList(const std::vector<std::string>& args);
 int RunDescribe(const std::vector<std::string>& args);
 int RunRollout(const std::vector<std::string>& args);
+int RunTrain(const std::vector<std::string>& args);
+int RunEval(const std::vector<std::string>& args);
 
 }  // namespace spotter::cli

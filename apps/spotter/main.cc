@@ -14,6 +14,8 @@ commands:
   list       the plugins found, with kind, version and file
   describe   one plugin's parameters (and an env's spaces and signals)
   rollout    run an agent in an env and print or write the steps as CSV
+  train      train an agent (optionally with a boundary) into a run folder
+  eval       evaluate the final checkpoint of a run folder
 
 spotter COMMAND --help shows the options of a command.
 plugins are searched in the built-in folder, then SPOTTER_PLUGIN_PATH, then --plugin-path.)";
@@ -37,8 +39,10 @@ int main(int argc, char** argv) {
     if (command == "list") return RunList(args);
     if (command == "describe") return RunDescribe(args);
     if (command == "rollout") return RunRollout(args);
+    if (command == "train") return RunTrain(args);
+    if (command == "eval") return RunEval(args);
     std::cerr << "spotter: unknown command '" << command
-              << "'; commands: list, describe, rollout (see spotter --help)\n";
+              << "'; commands: list, describe, rollout, train, eval (see spotter --help)\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << "spotter " << command << ": " << e.what() << '\n';
