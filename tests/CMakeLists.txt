@@ -42,3 +42,10 @@ gtest_discover_tests(cli_tests TEST_PREFIX "cli." DISCOVERY_MODE PRE_TEST)
 
 # Formatting is part of the tests.
 add_test(NAME style.clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+
+add_executable(train_tests integration/train_test.cc)
+target_link_libraries(train_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
+add_dependencies(train_tests spotter)
+gtest_discover_tests(train_tests TEST_PREFIX "train." DISCOVERY_MODE PRE_TEST)

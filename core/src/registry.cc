@@ -249,7 +249,8 @@ const PluginEntry& Registry::Find(PluginKind kind, const std::string& name) cons
   for (const auto& e : entries_) {
     if (e->kind == kind && e->name == name) return *e;
   }
-  const std::string kinds = std::string(PluginKindName(kind)) + "s";
+  const std::string kinds =
+      kind == PluginKind::kBoundary ? "boundaries" : std::string(PluginKindName(kind)) + "s";
   std::string msg = "no " + std::string(PluginKindName(kind)) + " named '" + name + "'";
   for (const auto* other : FindAnyKind(name)) {
     msg += " (there is " + Who(other->kind, other->name) + ")";

@@ -1,64 +1,15 @@
 // The `spotter` command line end to end: the real binary, the real plugins.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+
+#include "cli_util.h"
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace spotter::testing;
 using ::testing::HasSubstr;
-using ::testing::Not;
-
-struct Output {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path Scratch() {
-  static const fs::path dir = [] {
-    auto d = fs::path(::testing::TempDir()) / ("spotter-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-/// Runs `spotter ARGS` through the shell; stdout and stderr are captured apart.
-Output Spotter(const std::string& args) {
-  const fs::path out = Scratch() / "stdout", err = Scratch() / "stderr";
-  const std::string cmd = std::string("'") + SPOTTER_CLI + "' " + args + " >'" + out.string() +
-                          "' 2>'" + err.string() + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  Output o;
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-  o.out = Slurp(out);
-  o.err = Slurp(err);
-  return o;
-}
-
-int Lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
-std::vector<std::string> SplitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream s(text);
-  for (std::string line; std::getline(s, line);) lines.push_back(line);
-  return lines;
-}
 
 TEST(Cli, ListShowsBuiltInPluginsWithVersionsAndFiles) {
   const auto o = Spotter("list");

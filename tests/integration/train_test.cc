@@ -1,0 +1,234 @@
+// `spotter train` and `spotter eval` end to end, on the random agent (fast, and enough for the
+// run folder's promises); learning itself is the PPO plugin's and the benchmarks' business.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "cli_util.h"
+
+namespace {
+
+using namespace spotter::testing;
+using ::testing::HasSubstr;
+
+fs::path RunDir(const std::string& name) {
+  const fs::path dir = Scratch() / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string Train(const fs::path& out, const std::string& extra) {
+  return "train --env cartpole --agent random --out '" + out.string() + "' " + extra;
+}
+
+TEST(Train, WritesTheWholeRunFolder) {
+  const auto out = RunDir("folder");
+  const auto o = Spotter(Train(out, "--steps 6000 --seed 2 --eval-every 2000 --eval-episodes 3"));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("6000 steps"));
+  for (const char* f : {"config.json", "episodes.csv", "eval.csv", "updates.csv", "summary.json",
+                        "checkpoints/latest/trainer.json", "checkpoints/final/trainer.json",
+                        "checkpoints/final/agent/random_agent.txt"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  EXPECT_EQ(SplitLines(Slurp(out / "episodes.csv"))[0],
+            "step,episode,task_return,training_return,length,contacts,interventions,terminated,"
+            "truncated");
+  const auto eval = SplitLines(Slurp(out / "eval.csv"));
+  EXPECT_EQ(eval[0], "step,mean_return,std_return,episodes,mean_length");
+  ASSERT_EQ(eval.size(), 4u);  // at 2000, 4000, 6000
+  EXPECT_THAT(eval[1], ::testing::StartsWith("2000,"));
+
+  // The resolved configuration: every plugin with name, version, file and every value.
+  const auto config = nlohmann::json::parse(Slurp(out / "config.json"));
+  EXPECT_EQ(config["env"]["name"], "cartpole");
+  EXPECT_EQ(config["env"]["version"], "1.0.0");
+  EXPECT_THAT(config["env"]["file"].get<std::string>(), HasSubstr("libspotter-env-cartpole.so"));
+  EXPECT_EQ(config["env"]["params"]["max_episode_steps"], 500);
+  EXPECT_EQ(config["agent"]["params"]["num_envs"], 1);
+  EXPECT_EQ(config["steps"], 6000);
+  EXPECT_EQ(config["seed"], 2);
+  EXPECT_FALSE(config["spotter_version"].get<std::string>().empty());
+
+  const auto summary = nlohmann::json::parse(Slurp(out / "summary.json"));
+  EXPECT_EQ(summary["steps"], 6000);
+  EXPECT_EQ(summary["threshold"], 475.0);
+  EXPECT_TRUE(summary["steps_to_threshold"].is_null());
+  EXPECT_GT(summary["wall_seconds"].get<double>(), 0.0);
+  EXPECT_GT(summary["steps_per_second"].get<double>(), 0.0);
+  EXPECT_TRUE(summary["final_eval_return"].is_number());
+
+  // Every training episode ends with a flag, and steps grow.
+  const auto rows = SplitLines(Slurp(out / "episodes.csv"));
+  ASSERT_GT(rows.size(), 100u);
+  long last = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const long step = std::stol(rows[i]);
+    EXPECT_GT(step, last);
+    last = step;
+    EXPECT_TRUE(rows[i].size() > 4 && (rows[i].substr(rows[i].size() - 3) != "0,0")) << rows[i];
+  }
+}
+
+TEST(Train, SameSeedSameNumbersOtherSeedOtherNumbers) {
+  const auto a = RunDir("seed_a"), b = RunDir("seed_b"), c = RunDir("seed_c");
+  const std::string args = "--steps 5000 --eval-every 2500 --set agent.num_envs=3 ";
+  ASSERT_EQ(Spotter(Train(a, args + "--seed 5")).code, 0);
+  ASSERT_EQ(Spotter(Train(b, args + "--seed 5")).code, 0);
+  ASSERT_EQ(Spotter(Train(c, args + "--seed 6")).code, 0);
+  EXPECT_EQ(Slurp(a / "episodes.csv"), Slurp(b / "episodes.csv"));
+  EXPECT_EQ(Slurp(a / "eval.csv"), Slurp(b / "eval.csv"));
+  EXPECT_NE(Slurp(a / "episodes.csv"), Slurp(c / "episodes.csv"));
+}
+
+TEST(Train, StoppedAndResumedGivesTheUninterruptedNumbers) {
+  const auto whole = RunDir("whole"), parts = RunDir("parts");
+  const std::string args = "--steps 9000 --seed 4 --eval-every 2000 --set agent.num_envs=2 ";
+  ASSERT_EQ(Spotter(Train(whole, args)).code, 0);
+  const auto stopped = Spotter(Train(parts, args + "--stop-at-step 5001"));
+  EXPECT_EQ(stopped.code, 3) << stopped.err;
+  EXPECT_THAT(stopped.err, HasSubstr("continue with: spotter train --resume"));
+  EXPECT_FALSE(fs::exists(parts / "summary.json")) << "an unfinished run has no summary";
+  const auto resumed = Spotter("train --resume '" + parts.string() + "'");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  for (const char* f : {"episodes.csv", "eval.csv", "updates.csv"}) {
+    EXPECT_EQ(Slurp(whole / f), Slurp(parts / f)) << f;
+  }
+}
+
+TEST(Train, SigintWritesACheckpointAndResumeContinues) {
+  // A long run, interrupted for real. Whatever step it stopped at, resuming to a plan of
+  // stop + 5000 steps must give what an uninterrupted run of that length gives.
+  const auto parts = RunDir("sigint");
+  const std::string cmd = std::string("'") + SPOTTER_CLI + "' " +
+                          Train(parts, "--steps 500000000 --seed 8 --eval-every 1000000") +
+                          " >/dev/null 2>'" + (Scratch() / "sigint.err").string() + "'";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until the run folder exists, then interrupt.
+  for (int i = 0; i < 200 && !fs::exists(parts / "config.json"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "the trainer did not exit cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT) << Slurp(Scratch() / "sigint.err");
+  const auto state = nlohmann::json::parse(Slurp(parts / "checkpoints/latest/trainer.json"));
+  const long stopped_at = state["step"].get<long>();
+  ASSERT_GT(stopped_at, 0);
+  const long plan = stopped_at + 5000;
+  const auto resumed =
+      Spotter("train --resume '" + parts.string() + "' --steps " + std::to_string(plan));
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const auto whole = RunDir("sigint_whole");
+  ASSERT_EQ(
+      Spotter(Train(whole, "--steps " + std::to_string(plan) + " --seed 8 --eval-every 1000000"))
+          .code,
+      0);
+  EXPECT_EQ(Slurp(whole / "episodes.csv"), Slurp(parts / "episodes.csv"));
+}
+
+TEST(Train, EvalReportsMeanAndStdOfTheFinalCheckpoint) {
+  const auto out = RunDir("eval");
+  ASSERT_EQ(Spotter(Train(out, "--steps 1000")).code, 0);
+  const auto o = Spotter("eval --run '" + out.string() + "' --episodes 7");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("(final): mean return "));
+  EXPECT_THAT(o.out, HasSubstr(" over 7 episodes"));
+  const auto again = Spotter("eval --run '" + out.string() + "' --episodes 7");
+  EXPECT_EQ(o.out, again.out);
+}
+
+TEST(Train, ConfigFileGivesTheSameKeysAndTheCommandLineWins) {
+  const auto out = RunDir("yaml");
+  const fs::path file = Scratch() / "train.yaml";
+  std::ofstream(file) << "description: a test\nenv: cartpole\nagent: random\nsteps: 3000\n"
+                         "seed: 9\neval-every: 1000\nset:\n  env.max_episode_steps: 50\n"
+                         "  agent.num_envs: 2\n";
+  const auto o = Spotter("train --config '" + file.string() + "' --out '" + out.string() +
+                         "' --steps 2000 --set agent.num_envs=3");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto config = nlohmann::json::parse(Slurp(out / "config.json"));
+  EXPECT_EQ(config["steps"], 2000);  // the command line's, not the file's 3000
+  EXPECT_EQ(config["seed"], 9);
+  EXPECT_EQ(config["env"]["params"]["max_episode_steps"], 50);
+  EXPECT_EQ(config["agent"]["params"]["num_envs"], 3);
+}
+
+struct BadTrain {
+  std::string args;
+  std::string yaml;  // written to a file passed as --config when not empty
+  std::string expected;
+};
+
+void PrintTo(const BadTrain& b, std::ostream* os) { *os << "spotter train " << b.args; }
+
+class TrainBadInput : public ::testing::TestWithParam<BadTrain> {};
+
+TEST_P(TrainBadInput, ExitsTwoWithOneLine) {
+  std::string args = GetParam().args;
+  if (!GetParam().yaml.empty()) {
+    const fs::path file = Scratch() / "bad.yaml";
+    std::ofstream(file) << GetParam().yaml;
+    args += " --config '" + file.string() + "'";
+  }
+  const auto out = RunDir("bad");
+  const auto o = Spotter("train " + args + " --out '" + out.string() + "'");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_EQ(Lines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr(GetParam().expected));
+  EXPECT_FALSE(fs::exists(out / "config.json")) << "nothing is written for a bad configuration";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, TrainBadInput,
+    ::testing::Values(
+        BadTrain{"--env cartpole --agent random", "", "the option '--steps' is required"},
+        BadTrain{"--agent random --steps 10", "", "the option '--env' is required"},
+        BadTrain{"--env cartpole --agent random --steps 0", "", "--steps 0 must be positive"},
+        BadTrain{"--env cartpole --agent random --steps 10 --boundary nope", "",
+                 "no boundary named 'nope'; available boundaries: "},
+        BadTrain{"--env cartpole --agent random --steps 10 --set boundary.limit=3", "",
+                 "--set boundary.limit needs --boundary NAME"},
+        BadTrain{"--env cartpole --agent random --steps 10 --set agent.nope=3", "",
+                 "agent 'random': unknown parameter 'nope'"},
+        BadTrain{"", "env: cartpole\nagent: random\nsteps: 10\nspeed: 3\n",
+                 "unknown key 'speed'; allowed: env, agent"},
+        BadTrain{"", "env: cartpole\nagent: random\nsteps: lots\n",
+                 "--steps = 'lots' is not a whole number"},
+        BadTrain{"", "env: [cartpole\n", "bad.yaml': line 2: end of sequence flow not found"},
+        BadTrain{"--env cartpole --agent random --steps 10 --eval-episodes 0", "",
+                 "--eval-episodes 0 must be positive"}));
+
+TEST(Train, AnExistingRunIsNeverOverwritten) {
+  const auto out = RunDir("twice");
+  ASSERT_EQ(Spotter(Train(out, "--steps 500")).code, 0);
+  const auto before = Slurp(out / "episodes.csv");
+  const auto o = Spotter(Train(out, "--steps 700"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.err, HasSubstr("already holds a run; continue it with --resume"));
+  EXPECT_EQ(Slurp(out / "episodes.csv"), before);
+}
+
+TEST(Train, ResumeRefusesAnotherConfigurationAndANonRun) {
+  const auto o = Spotter("train --resume /no/such/run");
+  EXPECT_NE(o.code, 0);
+  EXPECT_THAT(o.err, HasSubstr("/no/such/run/config.json"));
+  const auto out = RunDir("resume_conflict");
+  ASSERT_EQ(Spotter(Train(out, "--steps 500")).code, 0);
+  const auto c = Spotter("train --resume '" + out.string() + "' --env cartpole");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_THAT(c.err, HasSubstr("--env is not allowed with it"));
+}
+
+}  // namespace
