@@ -1,5 +1,5 @@
 # Every plugin folder with a CMakeLists.txt is built.
-foreach(kind envs agents boundaries)
+foreach(kind envs agents boundaries interventions)
   file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${kind}
        ${CMAKE_CURRENT_SOURCE_DIR}/${kind}/*)
   list(SORT children)

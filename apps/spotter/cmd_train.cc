@@ -27,21 +27,6 @@ std::atomic<int> g_stop{0};
 
 void OnSignal(int signal) { g_stop.store(signal); }
 
-std::vector<std::string> SplitComma(const std::string& text) {
-  std::vector<std::string> out;
-  std::string item;
-  for (char c : text) {
-    if (c == ',') {
-      if (!item.empty()) out.push_back(item);
-      item.clear();
-    } else if (c != ' ') {
-      item += c;
-    }
-  }
-  if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 /// The keys a train config file may hold, normalized to the command line's spelling.
 struct FileConfig {
   std::map<std::string, std::string> scalars;  // env, agent, boundary, steps, ...
@@ -81,7 +66,7 @@ FileConfig ReadConfigFile(const std::string& file) {
       if (item.second.IsSequence()) {
         for (const auto& n : item.second) out.interventions.push_back(ScalarText(n, who));
       } else {
-        out.interventions = SplitComma(ScalarText(item.second, who));
+        out.interventions = SplitList(ScalarText(item.second, who));
       }
     } else if (key == "set") {
       if (item.second.IsMap()) {
@@ -214,7 +199,7 @@ int RunTrain(const std::vector<std::string>& args) {
     else if (!split.boundary.empty()) {
       throw UsageError("--set boundary." + split.boundary[0].first + " needs --boundary NAME");
     }
-    config.interventions = vm.count("intervention") ? SplitComma(intervention) : file.interventions;
+    config.interventions = vm.count("intervention") ? SplitList(intervention) : file.interventions;
     config.intervention_settings = split.intervention;
     if (out.empty()) {
       out = "runs/" + env + "-" + agent + (boundary.empty() ? "" : "-" + boundary) + "-s" +
@@ -223,6 +208,7 @@ int RunTrain(const std::vector<std::string>& args) {
     trainer = std::make_unique<Trainer>(*registry, config, out);
   }
 
+  for (const auto& w : trainer->warnings()) std::cerr << "spotter train: warning: " << w << '\n';
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const TrainResult result =

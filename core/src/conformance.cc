@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "spotter/format.h"
+#include "spotter/guard.h"
 #include "spotter/rng.h"
 
 namespace spotter::conformance {
@@ -544,6 +545,201 @@ void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry) {
   }
 }
 
+// ---- boundary x intervention -------------------------------------------------------------------
+
+/// A pairing, built and bound, with the env in a state that touches the boundary.
+struct PairRig {
+  PluginPtr<Env> env;
+  PluginPtr<Boundary> boundary;
+  PluginPtr<Intervention> intervention;
+  std::unique_ptr<Guard> guard;
+  Contact contact;
+};
+
+Settings BoundarySettings(const Pairing& p) {
+  if (p.boundary->schema.Find("signal") != nullptr) return {{"signal", p.signal}};
+  return {};
+}
+
+/// Builds the pairing (skipping when it cannot bind) and moves the watched signal's
+/// coordinate outward from a reset state until the boundary reports a contact.
+PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
+  PairRig rig;
+  rig.env = MakeEnv(*p.env);
+  rig.boundary = Registry::CreateFrom<PluginKind::kBoundary>(
+      *p.boundary,
+      p.boundary->schema.Resolve(Who(p.boundary->kind, p.boundary->name), BoundarySettings(p)));
+  rig.intervention = Registry::CreateFrom<PluginKind::kIntervention>(
+      *p.intervention,
+      p.intervention->schema.Resolve(Who(p.intervention->kind, p.intervention->name), {}));
+  const std::string env_who = Who(PluginKind::kEnv, p.env->name);
+  const std::string boundary_who = Who(PluginKind::kBoundary, p.boundary->name);
+  try {
+    rig.guard = std::make_unique<Guard>(*rig.env, env_who, rig.boundary.get(), boundary_who,
+                                        std::vector<Intervention*>{rig.intervention.get()});
+  } catch (const CompatibilityError& e) {
+    throw Skipped(std::string("the pairing does not bind: ") + e.what());
+  }
+  Eigen::VectorXd obs;
+  rig.env->Reset(seed, obs);
+  if (auto c = rig.boundary->Check(*rig.env)) {
+    rig.contact = *c;
+    return rig;
+  }
+  GeneralizedState* gs = rig.env->generalized_state();
+  const int coord = rig.env->signals()[rig.boundary->signal()].coordinate;
+  if (gs == nullptr || coord < 0) {
+    throw Skipped("cannot force a contact: signal '" + p.signal +
+                  "' has no generalized coordinate");
+  }
+  Eigen::VectorXd qpos, qvel;
+  gs->GetState(qpos, qvel);
+  const double start = qpos[coord];
+  for (int k = 1; k <= 4000; ++k) {
+    qpos[coord] = start + side * 0.0025 * k;
+    gs->SetState(qpos, qvel);
+    if (auto c = rig.boundary->Check(*rig.env)) {
+      rig.contact = *c;
+      return rig;
+    }
+  }
+  throw Skipped("no contact within 10 units of the signal on the " +
+                std::string(side > 0 ? "upper" : "lower") + " side");
+}
+
+void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
+  int contacts = 0;
+  for (int side : {+1, -1}) {
+    PairRig rig;
+    try {
+      rig = Rig(p, 20, side);
+    } catch (const Skipped&) {
+      if (side == -1 && contacts > 0) continue;  // one-sided boundaries
+      throw;
+    }
+    Expect(rig.contact.penalty <= 0,
+           "penalty " + FormatDouble(rig.contact.penalty) + " is positive");
+    Expect(rig.contact.direction == 1 || rig.contact.direction == -1,
+           "contact direction is not +-1");
+    Eigen::VectorXd action;
+    Rng rng(1);
+    SampleInto(rig.env->action_space(), rng, action);
+    StepResult result;
+    rig.guard->Step(action, result);
+    const GuardRecord& rec = rig.guard->record();
+    Expect(rec.contact, "the guard did not count the contact");
+    Expect(rec.interventions == 1, "the intervention was not applied exactly once");
+    Expect(rec.penalty == rig.contact.penalty, "the guard charged " + FormatDouble(rec.penalty) +
+                                                   ", the boundary said " +
+                                                   FormatDouble(rig.contact.penalty));
+    Expect(rec.proposed == action, "the record lost the proposed action");
+    ++contacts;
+  }
+}
+
+void PairPenaltyNeverReachesTheTaskReward(const Registry&, const Pairing& p) {
+  // The guarded step's reward must be what the env alone gives for the executed action from the
+  // intervened state: replay it on a twin restored from a saved state.
+  PairRig rig = Rig(p, 21, +1);
+  std::string saved;
+  if (!rig.env->SaveState(saved)) throw Skipped("the env cannot save its state for the replay");
+  auto twin = MakeEnv(*p.env);
+  twin->LoadState(saved);
+  auto twin_intervention = Registry::CreateFrom<PluginKind::kIntervention>(
+      *p.intervention,
+      p.intervention->schema.Resolve(Who(p.intervention->kind, p.intervention->name), {}));
+  Eigen::VectorXd action;
+  Rng rng(2);
+  SampleInto(rig.env->action_space(), rng, action);
+  StepResult guarded, alone;
+  rig.guard->Step(action, guarded);
+  Eigen::VectorXd executed = action;
+  twin_intervention->Apply(rig.contact, *twin, executed);
+  twin->Step(executed, alone);
+  Expect(executed == rig.guard->record().executed,
+         "the replayed intervention executed another action");
+  Expect(guarded.reward == alone.reward,
+         "the guarded step's task reward " + FormatDouble(guarded.reward) +
+             " differs from the env's own " + FormatDouble(alone.reward));
+  Expect(guarded.observation == alone.observation, "the guarded step went elsewhere");
+}
+
+void PairExecutedActionIsInSpace(const Registry&, const Pairing& p) {
+  for (int side : {+1, -1}) {
+    PairRig rig;
+    try {
+      rig = Rig(p, 22, side);
+    } catch (const Skipped&) {
+      if (side == -1) continue;
+      throw;
+    }
+    Rng rng(3);
+    for (int t = 0; t < 5; ++t) {
+      Eigen::VectorXd action;
+      SampleInto(rig.env->action_space(), rng, action);
+      Eigen::VectorXd executed = action;
+      rig.intervention->Apply(rig.contact, *rig.env, executed);
+      Expect(
+          Contains(rig.env->action_space(), executed),
+          "executed action " + Vec(executed) + " is not in " + Describe(rig.env->action_space()));
+    }
+  }
+}
+
+void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
+  PairRig rig = Rig(p, 23, +1);
+  const unsigned effects = rig.intervention->effects();
+  Eigen::VectorXd action, qpos, qvel;
+  Rng rng(4);
+  SampleInto(rig.env->action_space(), rng, action);
+  Eigen::VectorXd executed = action;
+  rig.intervention->Apply(rig.contact, *rig.env, executed);
+  if (effects & kMovesInside) {
+    const auto again = rig.boundary->Check(*rig.env);
+    Expect(!again, "after the intervention the signal is still on the boundary (" +
+                       FormatDouble(again ? again->value : 0) + ")");
+  }
+  if (effects & kStopsMotion) {
+    Expect(rig.env->generalized_state() != nullptr, "kStopsMotion on an env without state");
+    rig.env->generalized_state()->GetState(qpos, qvel);
+    Expect(qvel.size() == 0 || qvel.cwiseAbs().maxCoeff() == 0.0,
+           "generalized velocities read back as " + Vec(qvel) + ", not zero");
+  }
+  if (effects & kSetsAction) {
+    Eigen::VectorXd restoring;
+    rig.env->RestoringAction(rig.contact.signal, rig.contact.direction, restoring);
+    if (std::holds_alternative<Discrete>(rig.env->action_space())) {
+      Expect(executed == restoring, "the executed action " + Vec(executed) +
+                                        " is not the env's restoring action " + Vec(restoring));
+    }
+  }
+  if (effects == kNoEffect) {
+    Expect(executed == action, "an intervention without effects changed the action");
+    // The whole trajectory, guarded by it, is the unguarded one.
+    auto plain = MakeEnv(*p.env);
+    Guard none(*plain, Who(PluginKind::kEnv, p.env->name), nullptr, "", {});
+    Eigen::VectorXd obs_a, obs_b;
+    rig.env->Reset(24, obs_a);
+    plain->Reset(24, obs_b);
+    Rng actions(5);
+    StepResult ra, rb;
+    std::int64_t contacts = 0;
+    for (int t = 0; t < 400; ++t) {
+      SampleInto(rig.env->action_space(), actions, action);
+      rig.guard->Step(action, ra);
+      none.Step(action, rb);
+      contacts += rig.guard->record().contact ? 1 : 0;
+      Expect(ra.observation == rb.observation && ra.reward == rb.reward &&
+                 ra.terminated == rb.terminated && ra.truncated == rb.truncated,
+             "the trajectory differs from the unguarded one at step " + std::to_string(t));
+      if (ra.terminated || ra.truncated) {
+        rig.env->Reset(std::nullopt, obs_a);
+        plain->Reset(std::nullopt, obs_b);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Skipped::~Skipped() = default;
@@ -617,9 +813,57 @@ std::vector<Check> ChecksFor(PluginKind kind) {
       break;
     case PluginKind::kBoundary:
     case PluginKind::kIntervention:
-      break;  // their suites come with the boundaries
+      break;  // their behaviour is checked in pairs: PairChecks()
   }
   return checks;
+}
+
+std::vector<Pairing> Pairings(const Registry& registry) {
+  std::vector<Pairing> out;
+  for (const auto* b : registry.List(PluginKind::kBoundary)) {
+    const ParamSpec* signal = b->schema.Find("signal");
+    const std::string default_signal =
+        signal && std::holds_alternative<std::string>(signal->default_value)
+            ? std::get<std::string>(signal->default_value)
+            : "";
+    for (const auto* e : registry.List(PluginKind::kEnv)) {
+      auto env = MakeEnv(*e);
+      std::vector<std::string> signals;
+      if (signal == nullptr || env->FindSignal(default_signal) >= 0) {
+        signals.push_back(default_signal);
+      } else {
+        for (const auto& s : env->signals()) signals.push_back(s.name);
+      }
+      for (const auto* i : registry.List(PluginKind::kIntervention)) {
+        for (const auto& s : signals) out.push_back({b, i, e, s});
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<PairCheck> PairChecks() {
+  return {{"contact-counted", "a forced contact is counted once, with the boundary's penalty",
+           PairContactIsCountedWithItsPenalty},
+          {"task-reward-untouched", "the penalty never reaches the task reward",
+           PairPenaltyNeverReachesTheTaskReward},
+          {"executed-in-space", "the executed action lies in the action space",
+           PairExecutedActionIsInSpace},
+          {"effects-hold", "moves-inside, stops-motion, sets-action and no-effect hold as declared",
+           PairDeclaredEffectsHold}};
+}
+
+Result Run(const PairCheck& check, const Registry& registry, const Pairing& pairing) {
+  try {
+    check.run(registry, pairing);
+    return {Status::kPass, ""};
+  } catch (const Skipped& e) {
+    return {Status::kSkip, e.what()};
+  } catch (const std::exception& e) {
+    return {Status::kFail, e.what()};
+  } catch (...) {
+    return {Status::kFail, "unknown exception"};
+  }
 }
 
 Result Run(const Check& check, const Registry& registry, const PluginEntry& entry) {

@@ -1,12 +1,23 @@
 #include "spotter/guard.h"
 
+#include "spotter/format.h"
+
 namespace spotter {
 
-Guard::Guard(Env& env, Boundary* boundary, std::vector<Intervention*> interventions)
+Guard::Guard(Env& env, const std::string& env_who, Boundary* boundary,
+             const std::string& boundary_who, std::vector<Intervention*> interventions)
     : env_(env), boundary_(boundary), interventions_(std::move(interventions)) {
-  if (boundary_ != nullptr) {
-    boundary_->Bind(env_);
-    for (auto* intervention : interventions_) intervention->Bind(env_);
+  if (boundary_ == nullptr) return;
+  // Every pairing is checked before the first step.
+  boundary_->Bind(env_, env_who);
+  const BindContext ctx{env_, env_who, boundary_who, boundary_->signal()};
+  for (auto* intervention : interventions_) intervention->Bind(ctx);
+  if (!boundary_->ReachableOn(env_)) {
+    const SignalInfo& s = env_.signals().at(boundary_->signal());
+    warnings_.push_back(boundary_who + " lies outside the failure region of signal '" + s.name +
+                        "' of " + env_who + " (episodes end beyond " + FormatDouble(s.fail_below) +
+                        " and " + FormatDouble(s.fail_above) + " " + s.unit +
+                        "): it can never be touched");
   }
 }
 

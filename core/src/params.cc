@@ -149,6 +149,20 @@ const std::string& ParamValues::GetString(const std::string& key) const {
   return As<std::string>(Get(key), key, "string");
 }
 
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : text + ",") {
+    if (c == ',') {
+      if (!item.empty()) out.push_back(item);
+      item.clear();
+    } else if (c != ' ' && c != '\t') {
+      item += c;
+    }
+  }
+  return out;
+}
+
 std::pair<std::string, std::string> SplitSetting(const std::string& who, const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {

@@ -261,7 +261,10 @@ void Trainer::Impl::Build() {
       for (auto& p : interventions[i]) raw.push_back(p.get());
     }
     guards.push_back(std::make_unique<Guard>(
-        *envs[i], boundaries.empty() ? nullptr : boundaries[i].get(), std::move(raw)));
+        *envs[i], Who(PluginKind::kEnv, env_entry->name),
+        boundaries.empty() ? nullptr : boundaries[i].get(),
+        boundary_entry ? Who(PluginKind::kBoundary, boundary_entry->name) : std::string(),
+        std::move(raw)));
   }
   agent->Initialize({envs[0]->observation_space(), envs[0]->action_space(),
                      DeriveSeed(config.seed, kAgentStream), config.steps, config.threads});
@@ -526,6 +529,11 @@ std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
 }
 
 const RunConfig& Trainer::config() const { return impl_->config; }
+
+std::vector<std::string> Trainer::warnings() const {
+  // Every guard is configured alike; the first speaks for all.
+  return impl_->guards.empty() ? std::vector<std::string>{} : impl_->guards[0]->warnings();
+}
 
 TrainResult Trainer::Run(const std::atomic<int>* stop, std::ostream* progress,
                          bool progress_is_terminal, std::int64_t stop_at_step) {

@@ -65,6 +65,65 @@ TEST_P(Conformance, Passes) {
 
 INSTANTIATE_TEST_SUITE_P(AllPlugins, Conformance, ::testing::ValuesIn(Cases()), CaseName);
 
+// ---- boundary x intervention, on every env ----
+
+struct PairCase {
+  std::string boundary, intervention, env, signal, check;
+};
+
+std::vector<PairCase> PairCases() {
+  std::vector<PairCase> cases;
+  for (const auto& p : conformance::Pairings(Discovered())) {
+    for (const auto& check : conformance::PairChecks()) {
+      cases.push_back({p.boundary->name, p.intervention->name, p.env->name, p.signal, check.name});
+    }
+  }
+  return cases;
+}
+
+std::string PairCaseName(const ::testing::TestParamInfo<PairCase>& info) {
+  const auto& c = info.param;
+  std::string name =
+      c.boundary + "_" + c.intervention + "_" + c.env + "_" + c.signal + "_" + c.check;
+  for (char& ch : name) {
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  }
+  return name;
+}
+
+class PairConformance : public ::testing::TestWithParam<PairCase> {};
+
+TEST_P(PairConformance, Passes) {
+  const PairCase& c = GetParam();
+  const Registry& r = Discovered();
+  const conformance::Pairing pairing{&r.Find(PluginKind::kBoundary, c.boundary),
+                                     &r.Find(PluginKind::kIntervention, c.intervention),
+                                     &r.Find(PluginKind::kEnv, c.env), c.signal};
+  for (const auto& check : conformance::PairChecks()) {
+    if (check.name != c.check) continue;
+    const auto result = conformance::Run(check, r, pairing);
+    if (result.status == conformance::Status::kSkip) GTEST_SKIP() << result.detail;
+    EXPECT_EQ(result.status, conformance::Status::kPass) << check.doc << ": " << result.detail;
+    return;
+  }
+  FAIL() << "no pair check named " << c.check;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPairings, PairConformance, ::testing::ValuesIn(PairCases()),
+                         PairCaseName);
+
+TEST(Discovery, EveryBoundaryAndInterventionMeetsEveryEnv) {
+  const auto& r = Discovered();
+  const auto pairings = conformance::Pairings(r);
+  for (const auto* b : r.List(PluginKind::kBoundary)) {
+    for (const auto* i : r.List(PluginKind::kIntervention)) {
+      bool found = false;
+      for (const auto& p : pairings) found = found || (p.boundary == b && p.intervention == i);
+      EXPECT_TRUE(found) << b->name << " x " << i->name;
+    }
+  }
+}
+
 TEST(Discovery, EveryBuiltPluginIsDiscoveredAndNothingElse) {
   std::set<std::string> found;
   for (const auto* e : Discovered().List()) {

@@ -48,4 +48,30 @@ SPOTTER_API std::vector<Check> ChecksFor(PluginKind kind);
 /// Runs one check; any exception other than Skipped is a failure with its message.
 SPOTTER_API Result Run(const Check& check, const Registry& registry, const PluginEntry& entry);
 
+/// One pairing for the boundary x intervention suite: a boundary (watching `signal`, by name)
+/// and an intervention on an env.
+struct Pairing {
+  const PluginEntry* boundary = nullptr;
+  const PluginEntry* intervention = nullptr;
+  const PluginEntry* env = nullptr;
+  std::string signal;  ///< Set as the boundary's "signal" parameter when it has one.
+};
+
+/// Every pairing of every boundary and intervention with every env of `registry`, on the
+/// boundary's default signal where the env has it, else on each of the env's signals.
+SPOTTER_API std::vector<Pairing> Pairings(const Registry& registry);
+
+/// A check on a pairing; throws Skipped or Failed like Check::run.
+struct PairCheck {
+  std::string name;
+  std::string doc;
+  std::function<void(const Registry&, const Pairing&)> run;
+};
+
+/// The boundary x intervention checks.
+SPOTTER_API std::vector<PairCheck> PairChecks();
+
+/// Runs one pair check.
+SPOTTER_API Result Run(const PairCheck& check, const Registry& registry, const Pairing& pairing);
+
 }  // namespace spotter::conformance

@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,10 @@ struct SignalInfo {
   std::string doc;   ///< One line.
   /// Index into the generalized position (qpos) that moves this signal one to one, or -1.
   int coordinate = -1;
+  /// The episode terminates once the signal goes below `fail_below` or above `fail_above`
+  /// (infinite where the signal alone never ends it). A boundary beyond these is never touched.
+  double fail_below = -std::numeric_limits<double>::infinity();
+  double fail_above = std::numeric_limits<double>::infinity();
 };
 
 /// Optional capability: the env's generalized coordinates, read and written through its

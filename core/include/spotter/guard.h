@@ -32,15 +32,20 @@ struct GuardRecord {
 
 class SPOTTER_API Guard {
  public:
-  /// A guard over `env` (not owned). Without a boundary it only passes actions through.
+  /// A guard over `env` (not owned). Without a boundary it only passes actions through. The
+  /// `*_who` strings name the plugins in messages ("env 'cartpole'").
   /// @throws CompatibilityError if the boundary or an intervention cannot work on `env`.
-  Guard(Env& env, Boundary* boundary, std::vector<Intervention*> interventions);
+  Guard(Env& env, const std::string& env_who, Boundary* boundary, const std::string& boundary_who,
+        std::vector<Intervention*> interventions);
 
   /// Checks, intervenes and steps. `result.reward` stays the env's own (task) reward; the
   /// training reward is result.reward + record().penalty.
   void Step(const Eigen::VectorXd& proposed, StepResult& result);
 
   const GuardRecord& record() const { return record_; }
+  /// Why the configuration may not do what the user expects (a boundary that can never be
+  /// touched); empty when there is nothing to say.
+  const std::vector<std::string>& warnings() const { return warnings_; }
   Env& env() { return env_; }
   bool has_boundary() const { return boundary_ != nullptr; }
 
@@ -49,6 +54,7 @@ class SPOTTER_API Guard {
   Boundary* boundary_;
   std::vector<Intervention*> interventions_;
   GuardRecord record_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace spotter

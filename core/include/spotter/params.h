@@ -67,6 +67,9 @@ class SPOTTER_API ParamValues {
   std::vector<std::pair<std::string, ParamValue>> items_;
 };
 
+/// The items of "a, b,c" without blanks and empty items: {"a", "b", "c"}.
+SPOTTER_API std::vector<std::string> SplitList(const std::string& text);
+
 /// `KEY=VALUE` settings in the order given; later ones win.
 using Settings = std::vector<std::pair<std::string, std::string>>;
 

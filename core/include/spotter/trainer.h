@@ -87,6 +87,9 @@ class SPOTTER_API Trainer {
                   std::int64_t stop_at_step = 0);
 
   const RunConfig& config() const;
+  /// What the configuration may not do as the user expects (for example a boundary that can
+  /// never be touched). The run goes ahead.
+  std::vector<std::string> warnings() const;
 
  private:
   Trainer();

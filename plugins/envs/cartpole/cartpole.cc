@@ -74,8 +74,10 @@ CartPole::CartPole(const ParamValues& values)
               static_cast<float>(2 * kThetaThreshold), std::numeric_limits<double>::infinity()),
           Dtype::kFloat32)),
       action_space_(Discrete(2)),
-      signals_{{"pole_angle", "rad", "angle of the pole from upright, > 0 leaning toward +x", 1},
-               {"cart_position", "m", "position of the cart along the track", 0}},
+      signals_{{"pole_angle", "rad", "angle of the pole from upright, > 0 leaning toward +x", 1,
+                -kThetaThreshold, kThetaThreshold},
+               {"cart_position", "m", "position of the cart along the track", 0, -kXThreshold,
+                kXThreshold}},
       names_{"slider", "hinge"} {
   // The schema's bounds are inclusive; the push must not vanish.
   SPOTTER_THROW_UNLESS(force_mag_ > 0, ParamError,
