@@ -27,7 +27,17 @@ target_include_directories(conformance_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}
 target_link_libraries(conformance_tests PRIVATE spotter_core spotter_warnings GTest::gtest_main
                       GTest::gmock)
 add_dependencies(conformance_tests ${plugin_targets})
-gtest_discover_tests(conformance_tests TEST_PREFIX "conformance." DISCOVERY_MODE PRE_TEST)
+# One ctest process per plugin (each process loads every plugin, libtorch included, so one per
+# check would spend most of its time starting up), one for the pairings, one for discovery.
+foreach(p ${built_plugins})
+  string(REPLACE ":" "_" filter_name "${p}")
+  string(REPLACE "-" "_" filter_name "${filter_name}")
+  string(REPLACE ":" "." test_name "${p}")
+  add_test(NAME conformance.${test_name}
+           COMMAND conformance_tests --gtest_filter=AllPlugins/Conformance.Passes/${filter_name}_*)
+endforeach()
+add_test(NAME conformance.pairings COMMAND conformance_tests --gtest_filter=AllPairings/*)
+add_test(NAME conformance.discovery COMMAND conformance_tests --gtest_filter=Discovery.*)
 
 # The command line end to end.
 add_executable(cli_tests integration/cli_test.cc)

@@ -1,5 +1,6 @@
 #include "spotter/guard.h"
 
+#include "spotter/error.h"
 #include "spotter/format.h"
 
 namespace spotter {
@@ -19,6 +20,76 @@ Guard::Guard(Env& env, const std::string& env_who, Boundary* boundary,
                         " and " + FormatDouble(s.fail_above) + " " + s.unit +
                         "): it can never be touched");
   }
+}
+
+GuardFactory::GuardFactory(const Registry& registry, const std::optional<PluginChoice>& boundary,
+                           const std::vector<std::string>& interventions,
+                           const Settings& intervention_settings) {
+  if (!boundary) {
+    SPOTTER_THROW_UNLESS(interventions.empty() && intervention_settings.empty(), ParamError,
+                         "interventions need a boundary (--boundary NAME)");
+    return;
+  }
+  boundary_ = &registry.Find(PluginKind::kBoundary, boundary->name);
+  boundary_values_ = registry.Resolve(*boundary_, boundary->settings);
+  std::vector<std::string> names = interventions;
+  if (names.empty()) {
+    names = Registry::CreateFrom<PluginKind::kBoundary>(*boundary_, boundary_values_)
+                ->default_interventions();
+  }
+  // Each setting goes where it names, or to every intervention that declares its key.
+  std::vector<bool> used(intervention_settings.size(), false);
+  for (const auto& name : names) {
+    const PluginEntry& entry = registry.Find(PluginKind::kIntervention, name);
+    Settings settings;
+    for (std::size_t k = 0; k < intervention_settings.size(); ++k) {
+      const auto& [key, value] = intervention_settings[k];
+      const auto dot = key.find('.');
+      if (dot != std::string::npos) {
+        if (key.substr(0, dot) != name) continue;
+        settings.emplace_back(key.substr(dot + 1), value);
+        used[k] = true;
+      } else if (entry.schema.Find(key) != nullptr) {
+        settings.emplace_back(key, value);
+        used[k] = true;
+      }
+    }
+    interventions_.push_back(&entry);
+    intervention_values_.push_back(registry.Resolve(entry, settings));
+  }
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    if (used[k]) continue;
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw ParamError("intervention setting '" + intervention_settings[k].first +
+                     "' matches no parameter of the interventions in use (" +
+                     (list.empty() ? std::string("none") : list) + ")");
+  }
+}
+
+GuardFactory::~GuardFactory() {
+  guards_.clear();  // guards first: they point at the objects below
+  intervention_objects_.clear();
+  boundary_objects_.clear();
+}
+
+Guard& GuardFactory::Make(Env& env, const std::string& env_who) {
+  Boundary* boundary = nullptr;
+  std::vector<Intervention*> interventions;
+  if (boundary_ != nullptr) {
+    boundary_objects_.push_back(
+        Registry::CreateFrom<PluginKind::kBoundary>(*boundary_, boundary_values_));
+    boundary = boundary_objects_.back().get();
+    for (std::size_t k = 0; k < interventions_.size(); ++k) {
+      intervention_objects_.push_back(Registry::CreateFrom<PluginKind::kIntervention>(
+          *interventions_[k], intervention_values_[k]));
+      interventions.push_back(intervention_objects_.back().get());
+    }
+  }
+  guards_.push_back(std::make_unique<Guard>(
+      env, env_who, boundary, boundary_ ? Who(PluginKind::kBoundary, boundary_->name) : "",
+      std::move(interventions)));
+  return *guards_.back();
 }
 
 void Guard::Step(const Eigen::VectorXd& proposed, StepResult& result) {

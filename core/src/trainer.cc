@@ -134,17 +134,13 @@ struct Trainer::Impl {
   // The plugins, resolved.
   const PluginEntry* env_entry = nullptr;
   const PluginEntry* agent_entry = nullptr;
-  const PluginEntry* boundary_entry = nullptr;
-  std::vector<const PluginEntry*> intervention_entries;
-  ParamValues env_values, agent_values, boundary_values;
-  std::vector<ParamValues> intervention_values;
+  ParamValues env_values, agent_values;
+  std::unique_ptr<GuardFactory> guard_factory;
 
   PluginPtr<Agent> agent;
   std::vector<PluginPtr<Env>> envs;
   PluginPtr<Env> eval_env;
-  std::vector<PluginPtr<Boundary>> boundaries;
-  std::vector<std::vector<PluginPtr<Intervention>>> interventions;
-  std::vector<std::unique_ptr<Guard>> guards;
+  std::vector<Guard*> guards;  // owned by guard_factory
   int num_envs = 1;
   double threshold = 0.0;
 
@@ -192,13 +188,8 @@ void Trainer::Impl::Resolve() {
   env_values = registry->Resolve(*env_entry, config.env.settings);
   agent_entry = &registry->Find(PluginKind::kAgent, config.agent.name);
   agent_values = registry->Resolve(*agent_entry, config.agent.settings);
-  if (config.boundary) {
-    boundary_entry = &registry->Find(PluginKind::kBoundary, config.boundary->name);
-    boundary_values = registry->Resolve(*boundary_entry, config.boundary->settings);
-  } else {
-    SPOTTER_THROW_UNLESS(config.interventions.empty() && config.intervention_settings.empty(),
-                         ParamError, "interventions need a boundary (--boundary NAME)");
-  }
+  guard_factory = std::make_unique<GuardFactory>(*registry, config.boundary, config.interventions,
+                                                 config.intervention_settings);
 }
 
 void Trainer::Impl::Build() {
@@ -214,57 +205,8 @@ void Trainer::Impl::Build() {
   threshold = eval_env->reward_threshold();
 
   // A boundary and its interventions per training env; never on the evaluation env.
-  if (boundary_entry != nullptr) {
-    auto probe = Registry::CreateFrom<PluginKind::kBoundary>(*boundary_entry, boundary_values);
-    std::vector<std::string> names = config.interventions;
-    if (names.empty()) names = probe->default_interventions();
-    std::vector<bool> used(config.intervention_settings.size(), false);
-    for (const auto& name : names) {
-      const auto& entry = registry->Find(PluginKind::kIntervention, name);
-      Settings settings;
-      for (std::size_t k = 0; k < config.intervention_settings.size(); ++k) {
-        const auto& [key, value] = config.intervention_settings[k];
-        const auto dot = key.find('.');
-        if (dot != std::string::npos) {
-          if (key.substr(0, dot) != name) continue;
-          settings.emplace_back(key.substr(dot + 1), value);
-          used[k] = true;
-        } else if (entry.schema.Find(key) != nullptr) {
-          settings.emplace_back(key, value);
-          used[k] = true;
-        }
-      }
-      intervention_entries.push_back(&entry);
-      intervention_values.push_back(registry->Resolve(entry, settings));
-    }
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      if (used[k]) continue;
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw ParamError("intervention setting '" + config.intervention_settings[k].first +
-                       "' matches no parameter of the interventions in use (" +
-                       (list.empty() ? std::string("none") : list) + ")");
-    }
-    for (int i = 0; i < num_envs; ++i) {
-      boundaries.push_back(
-          Registry::CreateFrom<PluginKind::kBoundary>(*boundary_entry, boundary_values));
-      interventions.emplace_back();
-      for (std::size_t k = 0; k < intervention_entries.size(); ++k) {
-        interventions.back().push_back(Registry::CreateFrom<PluginKind::kIntervention>(
-            *intervention_entries[k], intervention_values[k]));
-      }
-    }
-  }
   for (int i = 0; i < num_envs; ++i) {
-    std::vector<Intervention*> raw;
-    if (!interventions.empty()) {
-      for (auto& p : interventions[i]) raw.push_back(p.get());
-    }
-    guards.push_back(std::make_unique<Guard>(
-        *envs[i], Who(PluginKind::kEnv, env_entry->name),
-        boundaries.empty() ? nullptr : boundaries[i].get(),
-        boundary_entry ? Who(PluginKind::kBoundary, boundary_entry->name) : std::string(),
-        std::move(raw)));
+    guards.push_back(&guard_factory->Make(*envs[i], Who(PluginKind::kEnv, env_entry->name)));
   }
   agent->Initialize({envs[0]->observation_space(), envs[0]->action_space(),
                      DeriveSeed(config.seed, kAgentStream), config.steps, config.threads});
@@ -287,10 +229,11 @@ void Trainer::Impl::WriteConfig() const {
   j["spotter_version"] = kSdkVersion;
   j["env"] = PluginJson(*env_entry, env_values);
   j["agent"] = PluginJson(*agent_entry, agent_values);
-  j["boundary"] = boundary_entry ? PluginJson(*boundary_entry, boundary_values) : json(nullptr);
+  const GuardFactory& g = *guard_factory;
+  j["boundary"] = g.boundary() ? PluginJson(*g.boundary(), g.boundary_values()) : json(nullptr);
   j["interventions"] = json::array();
-  for (std::size_t k = 0; k < intervention_entries.size(); ++k) {
-    j["interventions"].push_back(PluginJson(*intervention_entries[k], intervention_values[k]));
+  for (std::size_t k = 0; k < g.interventions().size(); ++k) {
+    j["interventions"].push_back(PluginJson(*g.interventions()[k], g.intervention_values()[k]));
   }
   j["steps"] = config.steps;
   j["seed"] = config.seed;
@@ -456,7 +399,7 @@ void Trainer::Impl::WriteSummary(double wall) const {
   s["seed"] = config.seed;
   s["env"] = env_entry->name;
   s["agent"] = agent_entry->name;
-  s["boundary"] = boundary_entry ? json(boundary_entry->name) : json(nullptr);
+  s["boundary"] = guard_factory->boundary() ? json(guard_factory->boundary()->name) : json(nullptr);
   s["exact_resume"] = exact_checkpoints;
   s["spotter_version"] = kSdkVersion;
   WriteFileAtomic(out / "summary.json", s.dump(2) + "\n");

@@ -56,7 +56,7 @@ TEST(Cli, DescribeUnknownIsOneLineExitTwo) {
   const auto o = Spotter("describe nope");
   EXPECT_EQ(o.code, 2);
   EXPECT_EQ(Lines(o.err), 1) << o.err;
-  EXPECT_THAT(o.err, HasSubstr("no plugin named 'nope'; available: cartpole, random"));
+  EXPECT_THAT(o.err, HasSubstr("no plugin named 'nope'; available: cartpole, "));
 }
 
 TEST(Cli, EveryPluginReadmeHoldsTheTableDescribeGenerates) {
@@ -158,7 +158,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadInput{"rollout --env nope", "no env named 'nope'; available envs: cartpole"},
         BadInput{"rollout --env cartpole --agent nope",
-                 "no agent named 'nope'; available agents: random"},
+                 "no agent named 'nope'; available agents: "},
         BadInput{"rollout --env cartpole --set env.nope=1",
                  "env 'cartpole': unknown parameter 'nope'; known: "},
         BadInput{"rollout --env cartpole --set env.max_episode_steps=0",
@@ -168,7 +168,28 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"rollout --env cartpole --set agent.num_envs=0",
                  "agent 'random': parameter 'num_envs' = '0' is out of range [1, 1024]"},
         BadInput{"rollout --env cartpole --set boundary.limit=3",
-                 "prefix 'boundary' is not used by this command; allowed: env.KEY, agent.KEY"},
+                 "--set boundary.limit needs --boundary NAME"},
+        BadInput{"rollout --env cartpole --set widget.limit=3",
+                 "prefix 'widget' is not used by this command; allowed: env.KEY, agent.KEY"},
+        BadInput{"rollout --env cartpole --boundary ring-angle --set boundary.signal=nope",
+                 "boundary 'ring-angle': signal 'nope' not provided by env 'cartpole'; it "
+                 "provides: pole_angle, cart_position"},
+        BadInput{"rollout --env cartpole --boundary nope",
+                 "no boundary named 'nope'; available boundaries: height-band, joint-flex, "
+                 "ring-angle"},
+        BadInput{"rollout --env cartpole --boundary ring-angle --intervention shove",
+                 "no intervention named 'shove'; available interventions: nudge, observe-only, "
+                 "push, zero-velocity"},
+        BadInput{"rollout --env cartpole --intervention push", "interventions need a boundary"},
+        BadInput{"rollout --env cartpole --boundary ring-angle --set intervention.force=2",
+                 "intervention setting 'force' matches no parameter of the interventions in use "
+                 "(push)"},
+        BadInput{"rollout --env cartpole --boundary ring-angle --set boundary.limit=200",
+                 "boundary 'ring-angle': parameter 'limit' = '200' is out of range [0, 180] deg"},
+        BadInput{
+            "rollout --env cartpole --boundary height-band --set boundary.signal=cart_position "
+            "--set boundary.low=1 --set boundary.high=0",
+            "boundary 'height-band': 'low' must be below 'high' (got 1 and 0)"},
         BadInput{"rollout --env cartpole --set limit=3", "is not PREFIX.KEY=VALUE"},
         BadInput{"rollout --env cartpole --episodes 0", "--episodes 0 must be at least 1"},
         BadInput{"rollout --env cartpole --seed minus", "--seed"},
@@ -180,12 +201,88 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"rollout --env cartpole --csv /no/such/folder/x.csv",
                  "cannot write '/no/such/folder/x.csv'"}));
 
+TEST(Cli, ListShowsTheBoundariesAndInterventions) {
+  const auto b = Spotter("list --kind boundary");
+  for (const char* name : {"ring-angle", "joint-flex", "height-band"}) {
+    EXPECT_THAT(b.out, HasSubstr(name));
+  }
+  const auto i = Spotter("list --kind intervention");
+  for (const char* name : {"push", "nudge", "zero-velocity", "observe-only"}) {
+    EXPECT_THAT(i.out, HasSubstr(name));
+  }
+}
+
+TEST(Cli, DescribeRingAngleShowsItsGeometryPenaltySignalAndDefaultIntervention) {
+  const auto o = Spotter("describe ring-angle");
+  ASSERT_EQ(o.code, 0) << o.err;
+  for (const char* key :
+       {"limit", "penalty", "signal", "intervention", "pole_angle", "push", "deg"}) {
+    EXPECT_THAT(o.out, HasSubstr(key));
+  }
+}
+
+TEST(Cli, GuardedRolloutShowsProposedAndExecutedActions) {
+  const auto o = Spotter(
+      "rollout --env cartpole --agent random --boundary ring-angle --set boundary.limit=6 --seed "
+      "3 --episodes 2 --csv -");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto lines = SplitLines(o.out);
+  ASSERT_GT(lines.size(), 3u);
+  EXPECT_EQ(lines[0],
+            "episode,step,obs_0,obs_1,obs_2,obs_3,action_0,proposed_action_0,contact,penalty,"
+            "reward,terminated,truncated");
+  int contacts = 0, overridden = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    std::vector<std::string> c;
+    std::stringstream row(lines[i]);
+    for (std::string cell; std::getline(row, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 13u);
+    const bool contact = c[8] == "1";
+    contacts += contact;
+    if (!contact) {
+      EXPECT_EQ(c[6], c[7]) << "without contact the proposed action is executed: " << lines[i];
+      EXPECT_EQ(c[9], "0");
+    } else {
+      EXPECT_EQ(c[9], "-10");
+      overridden += c[6] != c[7];
+    }
+    EXPECT_EQ(c[10], "1") << "the task reward carries no penalty";
+  }
+  EXPECT_GT(contacts, 0);
+  EXPECT_GT(overridden, 0);
+  EXPECT_THAT(o.err, HasSubstr("contacts "));
+}
+
+TEST(Cli, AnUnreachableBoundaryIsWarnedAboutAndRuns) {
+  const auto o = Spotter("rollout --env cartpole --boundary ring-angle --set boundary.limit=20");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("warning: boundary 'ring-angle' lies outside the failure region of "
+                               "signal 'pole_angle' of env 'cartpole'"));
+  EXPECT_THAT(o.err, HasSubstr("it can never be touched"));
+}
+
 TEST(Cli, HelpOnEveryCommand) {
   for (const char* command : {"", "list ", "describe ", "rollout "}) {
     const auto o = Spotter(std::string(command) + "--help");
     EXPECT_EQ(o.code, 0) << command;
     EXPECT_THAT(o.out, HasSubstr("usage: spotter")) << command;
   }
+}
+
+TEST(Cli, StateInterventionsOnAnEnvWithoutGeneralizedStateAreRefusedNamingBoth) {
+  const std::string env = std::string("--plugin-path '") + SPOTTER_FIXTURE_DIR +
+                          "/plain_env.so' --env fixture-plain --boundary height-band --set "
+                          "boundary.signal=level --set boundary.low=-0.5 --set boundary.high=0.5";
+  for (const char* intervention : {"nudge", "zero-velocity"}) {
+    const auto o = Spotter("rollout " + env + " --intervention " + intervention);
+    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_EQ(Lines(o.err), 1) << o.err;
+    EXPECT_THAT(o.err, HasSubstr(std::string("intervention '") + intervention +
+                                 "' needs an env with generalized state; env 'fixture-plain' "
+                                 "does not provide it"));
+  }
+  const auto push = Spotter("rollout " + env + " --intervention push");
+  EXPECT_EQ(push.code, 0) << push.err;
 }
 
 TEST(Cli, BrokenPluginsInAPluginFolderAreReportedAndTheGoodOneLoads) {

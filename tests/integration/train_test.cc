@@ -138,6 +138,66 @@ TEST(Train, SigintWritesACheckpointAndResumeContinues) {
   EXPECT_EQ(Slurp(whole / "episodes.csv"), Slurp(parts / "episodes.csv"));
 }
 
+TEST(Train, ABoundaryCountsContactsInTrainingAndNeverTouchesEvaluation) {
+  // The random agent draws one action per env step whatever happens, so with and without a
+  // boundary it reaches each evaluation in the same state: identical eval.csv files prove the
+  // evaluation episodes ran without the boundary.
+  const auto plain = RunDir("plain"), guarded = RunDir("guarded");
+  const std::string args = "--steps 8000 --seed 6 --eval-every 2000 ";
+  ASSERT_EQ(Spotter(Train(plain, args)).code, 0);
+  const auto o = Spotter(Train(guarded, args + "--boundary ring-angle --set boundary.limit=6 "
+                                               "--set boundary.penalty=-5"));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(Slurp(plain / "eval.csv"), Slurp(guarded / "eval.csv"));
+  EXPECT_NE(Slurp(plain / "episodes.csv"), Slurp(guarded / "episodes.csv"));
+  // Contacts are counted per episode, and the penalty reaches the training return only.
+  const auto rows = SplitLines(Slurp(guarded / "episodes.csv"));
+  long contacts = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::vector<std::string> c;
+    std::stringstream row(rows[i]);
+    for (std::string cell; std::getline(row, cell, ',');) c.push_back(cell);
+    const double task = std::stod(c[2]), training = std::stod(c[3]);
+    const long n = std::stol(c[5]);
+    EXPECT_EQ(task, std::stod(c[4])) << "cartpole's task return is its length: " << rows[i];
+    EXPECT_DOUBLE_EQ(training, task - 5.0 * n) << rows[i];
+    EXPECT_EQ(c[6], c[5]) << "one push per contact: " << rows[i];
+    contacts += n;
+  }
+  EXPECT_GT(contacts, 0);
+  const auto config = nlohmann::json::parse(Slurp(guarded / "config.json"));
+  EXPECT_EQ(config["boundary"]["name"], "ring-angle");
+  EXPECT_EQ(config["boundary"]["params"]["limit"], 6.0);
+  EXPECT_EQ(config["interventions"][0]["name"], "push");
+  EXPECT_EQ(config["interventions"][0]["params"]["magnitude"], 1.0);
+}
+
+TEST(Train, InterventionsComposeInTheOrderGiven) {
+  const auto out = RunDir("compose");
+  const auto o = Spotter(Train(out,
+                               "--steps 3000 --boundary ring-angle --set boundary.limit=6 "
+                               "--intervention nudge,zero-velocity --set "
+                               "intervention.nudge.step=0.02"));
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto config = nlohmann::json::parse(Slurp(out / "config.json"));
+  ASSERT_EQ(config["interventions"].size(), 2u);
+  EXPECT_EQ(config["interventions"][0]["name"], "nudge");
+  EXPECT_EQ(config["interventions"][0]["params"]["step"], 0.02);
+  EXPECT_EQ(config["interventions"][1]["name"], "zero-velocity");
+  // Two interventions per contact.
+  const auto rows = SplitLines(Slurp(out / "episodes.csv"));
+  long contacts = 0, interventions = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::vector<std::string> c;
+    std::stringstream row(rows[i]);
+    for (std::string cell; std::getline(row, cell, ',');) c.push_back(cell);
+    contacts += std::stol(c[5]);
+    interventions += std::stol(c[6]);
+  }
+  EXPECT_GT(contacts, 0);
+  EXPECT_EQ(interventions, 2 * contacts);
+}
+
 TEST(Train, EvalReportsMeanAndStdOfTheFinalCheckpoint) {
   const auto out = RunDir("eval");
   ASSERT_EQ(Spotter(Train(out, "--steps 1000")).code, 0);
@@ -197,7 +257,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrain{"--agent random --steps 10", "", "the option '--env' is required"},
         BadTrain{"--env cartpole --agent random --steps 0", "", "--steps 0 must be positive"},
         BadTrain{"--env cartpole --agent random --steps 10 --boundary nope", "",
-                 "no boundary named 'nope'; available boundaries: "},
+                 "no boundary named 'nope'; available boundaries: height-band, joint-flex, "
+                 "ring-angle"},
+        BadTrain{"--env cartpole --agent random --steps 10 --boundary ring-angle --set "
+                 "boundary.signal=nope",
+                 "", "it provides: pole_angle, cart_position"},
         BadTrain{"--env cartpole --agent random --steps 10 --set boundary.limit=3", "",
                  "--set boundary.limit needs --boundary NAME"},
         BadTrain{"--env cartpole --agent random --steps 10 --set agent.nope=3", "",

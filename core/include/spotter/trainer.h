@@ -31,16 +31,11 @@
 #include <vector>
 
 #include "spotter/export.h"
+#include "spotter/guard.h"
 #include "spotter/params.h"
 #include "spotter/registry.h"
 
 namespace spotter {
-
-/// A plugin by name, with `KEY=VALUE` settings.
-struct PluginChoice {
-  std::string name;
-  Settings settings;
-};
 
 /// Everything that decides a run's numbers.
 struct RunConfig {
