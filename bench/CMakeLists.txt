@@ -6,3 +6,10 @@ add_executable(cartpole_bench cartpole_bench.cc)
 target_link_libraries(cartpole_bench PRIVATE spotter_core spotter_warnings)
 target_compile_options(cartpole_bench PRIVATE -O2)
 add_dependencies(cartpole_bench spotter-env-cartpole)
+
+# guard_bench: env steps/s with and without a guard; the guard's cost as a ratio.
+add_executable(guard_bench guard_bench.cc)
+target_link_libraries(guard_bench PRIVATE spotter_core spotter_warnings)
+target_compile_options(guard_bench PRIVATE -O2)
+get_property(bench_plugins GLOBAL PROPERTY SPOTTER_PLUGIN_TARGETS)
+add_dependencies(guard_bench ${bench_plugins})
