@@ -51,5 +51,6 @@ int RunDescribe(const std::vector<std::string>& args);
 int RunRollout(const std::vector<std::string>& args);
 int RunTrain(const std::vector<std::string>& args);
 int RunEval(const std::vector<std::string>& args);
+int RunCompare(const std::vector<std::string>& args);
 
 }  // namespace spotter::cli

@@ -16,6 +16,7 @@ commands:
   rollout    run an agent in an env and print or write the steps as CSV
   train      train an agent (optionally with a boundary) into a run folder
   eval       evaluate the final checkpoint of a run folder
+  compare    a table of finished runs grouped by setting, with median steps to the threshold
 
 spotter COMMAND --help shows the options of a command.
 plugins are searched in the built-in folder, then SPOTTER_PLUGIN_PATH, then --plugin-path.)";
@@ -41,8 +42,10 @@ int main(int argc, char** argv) {
     if (command == "rollout") return RunRollout(args);
     if (command == "train") return RunTrain(args);
     if (command == "eval") return RunEval(args);
-    std::cerr << "spotter: unknown command '" << command
-              << "'; commands: list, describe, rollout, train, eval (see spotter --help)\n";
+    if (command == "compare") return RunCompare(args);
+    std::cerr
+        << "spotter: unknown command '" << command
+        << "'; commands: list, describe, rollout, train, eval, compare (see spotter --help)\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << "spotter " << command << ": " << e.what() << '\n';
