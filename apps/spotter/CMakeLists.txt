@@ -1,5 +1,5 @@
 add_executable(spotter main.cc cli.cc cmd_list.cc cmd_describe.cc cmd_rollout.cc cmd_train.cc
-  cmd_compare.cc)
+  cmd_compare.cc cmd_check.cc)
 target_link_libraries(spotter PRIVATE spotter_core spotter_warnings Boost::program_options
                       nlohmann_json::nlohmann_json yaml-cpp)
 set_target_properties(spotter PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_RPATH "$ORIGIN/../lib")

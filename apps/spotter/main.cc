@@ -16,6 +16,7 @@ commands:
   rollout    run an agent in an env and print or write the steps as CSV
   train      train an agent (optionally with a boundary) into a run folder
   eval       evaluate the final checkpoint of a run folder
+  check      run the conformance checks of a plugin (by name or .so file)
   compare    a table of finished runs grouped by setting, with median steps to the threshold
 
 spotter COMMAND --help shows the options of a command.
@@ -43,9 +44,10 @@ int main(int argc, char** argv) {
     if (command == "train") return RunTrain(args);
     if (command == "eval") return RunEval(args);
     if (command == "compare") return RunCompare(args);
-    std::cerr
-        << "spotter: unknown command '" << command
-        << "'; commands: list, describe, rollout, train, eval, compare (see spotter --help)\n";
+    if (command == "check") return RunCheck(args);
+    std::cerr << "spotter: unknown command '" << command
+              << "'; commands: list, describe, rollout, train, eval, check, compare (see spotter "
+                 "--help)\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << "spotter " << command << ": " << e.what() << '\n';

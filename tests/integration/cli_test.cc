@@ -262,7 +262,8 @@ TEST(Cli, AnUnreachableBoundaryIsWarnedAboutAndRuns) {
 }
 
 TEST(Cli, HelpOnEveryCommand) {
-  for (const char* command : {"", "list ", "describe ", "rollout "}) {
+  for (const char* command :
+       {"", "list ", "describe ", "rollout ", "train ", "eval ", "check ", "compare "}) {
     const auto o = Spotter(std::string(command) + "--help");
     EXPECT_EQ(o.code, 0) << command;
     EXPECT_THAT(o.out, HasSubstr("usage: spotter")) << command;
@@ -283,6 +284,34 @@ TEST(Cli, StateInterventionsOnAnEnvWithoutGeneralizedStateAreRefusedNamingBoth) 
   }
   const auto push = Spotter("rollout " + env + " --intervention push");
   EXPECT_EQ(push.code, 0) << push.err;
+}
+
+TEST(Cli, CheckPassesABuiltInPluginLineByLine) {
+  const auto o = Spotter("check cartpole");
+  EXPECT_EQ(o.code, 0) << o.out << o.err;
+  EXPECT_THAT(o.out, HasSubstr("pass  same-seed-same-trajectory"));
+  EXPECT_THAT(o.out, HasSubstr("pass  truncation-at-limit"));
+  EXPECT_THAT(o.out, HasSubstr(" passed, 0 failed"));
+  const auto ring = Spotter("check ring-angle");
+  EXPECT_EQ(ring.code, 0) << ring.out;
+  EXPECT_THAT(ring.out, HasSubstr("ring-angle x nudge on cartpole (pole_angle): effects-hold"));
+}
+
+TEST(Cli, CheckFindsTheBugsOfASloppyEnv) {
+  const auto o = Spotter(std::string("check '") + SPOTTER_FIXTURE_DIR + "/sloppy_env.so'");
+  EXPECT_EQ(o.code, 1) << o.out << o.err;
+  EXPECT_THAT(o.out, HasSubstr("fail  seeds-differ: reset(1) twice gave different observations"));
+  EXPECT_THAT(o.out, HasSubstr("fail  same-seed-same-trajectory"));
+  EXPECT_THAT(o.out, HasSubstr("fail  truncation-at-limit"));
+  EXPECT_THAT(o.out, HasSubstr("pass  spaces-well-formed"));
+  EXPECT_THAT(o.out, HasSubstr("skip  generalized-state-round-trip: the env has no generalized "
+                               "state"));
+}
+
+TEST(Cli, CheckOfAFileThatCannotLoadFails) {
+  const auto o = Spotter(std::string("check '") + SPOTTER_FIXTURE_DIR + "/abi_older.so'");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.err, HasSubstr("built for Spotter ABI 0"));
 }
 
 TEST(Cli, BrokenPluginsInAPluginFolderAreReportedAndTheGoodOneLoads) {
