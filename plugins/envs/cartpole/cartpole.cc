@@ -77,7 +77,9 @@ CartPole::CartPole(const ParamValues& values)
       signals_{{"pole_angle", "rad", "angle of the pole from upright, > 0 leaning toward +x", 1,
                 -kThetaThreshold, kThetaThreshold},
                {"cart_position", "m", "position of the cart along the track", 0, -kXThreshold,
-                kXThreshold}},
+                kXThreshold},
+               {"cart_velocity", "m/s", "velocity of the cart along the track"},
+               {"pole_angular_velocity", "rad/s", "angular velocity of the pole, > 0 toward +x"}},
       names_{"slider", "hinge"} {
   // The schema's bounds are inclusive; the push must not vanish.
   SPOTTER_THROW_UNLESS(force_mag_ > 0, ParamError,
@@ -229,18 +231,19 @@ void CartPole::Observe(Eigen::VectorXd& observation) const {
 }
 
 double CartPole::ReadSignal(std::size_t index) const {
-  // Each signal is one generalized coordinate: x or theta.
+  // Signals 0..3: theta, x, x_dot, theta_dot.
   SPOTTER_THROW_UNLESS(index < signals_.size(), ContractError,
                        std::string(kWho) + ": signal index " + std::to_string(index) +
                            " is out of range; it has " + std::to_string(signals_.size()) +
                            " signals");
   double s[4];
   ReadState(s);
-  return index == 0 ? s[2] : s[0];
+  static constexpr int kStateIndex[] = {2, 0, 1, 3};
+  return s[kStateIndex[index]];
 }
 
 void CartPole::RestoringAction(std::size_t index, int direction, Eigen::VectorXd& action) const {
-  // Pushing +x drives theta down and x up; pushing -x the reverse.
+  // Pushing +x drives theta and theta_dot down, x and x_dot up; pushing -x the reverse.
   SPOTTER_THROW_UNLESS(index < signals_.size(), ContractError,
                        std::string(kWho) + ": signal index " + std::to_string(index) +
                            " is out of range; it has " + std::to_string(signals_.size()) +
@@ -248,7 +251,8 @@ void CartPole::RestoringAction(std::size_t index, int direction, Eigen::VectorXd
   SPOTTER_THROW_UNLESS(direction == 1 || direction == -1, ContractError,
                        std::string(kWho) + ": restoring direction " + std::to_string(direction) +
                            " is not allowed; use +1 or -1");
-  const bool push_right = index == 0 ? direction < 0 : direction > 0;
+  const bool angular = index == 0 || index == 3;
+  const bool push_right = angular ? direction < 0 : direction > 0;
   if (action.size() != 1) action.resize(1);
   action[0] = push_right ? 1.0 : 0.0;
 }

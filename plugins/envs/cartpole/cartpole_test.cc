@@ -193,13 +193,19 @@ TEST(CartPole, DescribesItselfLikeGymnasium) {
   EXPECT_EQ(env->max_episode_steps(), 500);
   EXPECT_EQ(env->reward_threshold(), 475.0);
 
-  ASSERT_EQ(env->signals().size(), 2u);
+  ASSERT_EQ(env->signals().size(), 4u);
   EXPECT_EQ(env->FindSignal("pole_angle"), 0);
   EXPECT_EQ(env->signals()[0].unit, "rad");
   EXPECT_EQ(env->signals()[0].coordinate, 1);
   EXPECT_EQ(env->FindSignal("cart_position"), 1);
   EXPECT_EQ(env->signals()[1].unit, "m");
   EXPECT_EQ(env->signals()[1].coordinate, 0);
+  EXPECT_EQ(env->FindSignal("cart_velocity"), 2);
+  EXPECT_EQ(env->signals()[2].unit, "m/s");
+  EXPECT_EQ(env->signals()[2].coordinate, -1);
+  EXPECT_EQ(env->FindSignal("pole_angular_velocity"), 3);
+  EXPECT_EQ(env->signals()[3].unit, "rad/s");
+  EXPECT_EQ(env->signals()[3].coordinate, -1);
 
   ASSERT_NE(env->generalized_state(), nullptr);
   const std::vector<std::string> names = {"slider", "hinge"};
@@ -650,7 +656,7 @@ TEST(CartPole, RestoringActionsMoveTheSignals) {
   auto env = Make();
   Eigen::VectorXd obs, action;
   env->Reset(0, obs);
-  const std::size_t pole = 0, cart = 1;
+  const std::size_t pole = 0, cart = 1, cart_velocity = 2, pole_rate = 3;
   env->RestoringAction(pole, -1, action);
   EXPECT_EQ(action, Action(1));
   env->RestoringAction(pole, +1, action);
@@ -659,11 +665,15 @@ TEST(CartPole, RestoringActionsMoveTheSignals) {
   EXPECT_EQ(action, Action(0));
   env->RestoringAction(cart, +1, action);
   EXPECT_EQ(action, Action(1));
+  env->RestoringAction(cart_velocity, -1, action);
+  EXPECT_EQ(action, Action(0));
+  env->RestoringAction(pole_rate, -1, action);
+  EXPECT_EQ(action, Action(1));
 
   // Each restoring action moves its signal's rate the asked way relative to the other action.
   StepResult result;
   const State start = {0.1, 0, 0.05, 0};
-  for (std::size_t index : {pole, cart}) {
+  for (std::size_t index : {pole, cart, cart_velocity, pole_rate}) {
     double rate[2];
     for (int d = 0; d < 2; ++d) {
       const int direction = d == 0 ? -1 : +1;
@@ -673,13 +683,13 @@ TEST(CartPole, RestoringActionsMoveTheSignals) {
       EXPECT_TRUE(spotter::Contains(env->action_space(), action));
       env->Step(action, result);
       const State s = Read(*env);
-      rate[d] = index == pole ? s.theta_dot : s.x_dot;
+      rate[d] = index == pole || index == pole_rate ? s.theta_dot : s.x_dot;
     }
     EXPECT_LT(rate[0], rate[1]) << index;
   }
 
-  ExpectThrowWith<spotter::ContractError>([&] { env->RestoringAction(2, 1, action); },
-                                          {"signal index 2"});
+  ExpectThrowWith<spotter::ContractError>([&] { env->RestoringAction(4, 1, action); },
+                                          {"signal index 4"});
   ExpectThrowWith<spotter::ContractError>([&] { env->RestoringAction(0, 0, action); },
                                           {"direction 0"});
   ExpectThrowWith<spotter::ContractError>([&] { env->ReadSignal(5); }, {"signal index 5"});
