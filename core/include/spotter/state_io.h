@@ -27,7 +27,13 @@ class StateWriter {
   void PutArray(const double* values, std::size_t n) {
     out_.append(reinterpret_cast<const char*>(values), n * sizeof(double));
   }
-  void PutRng(const Rng& rng) { Put(rng.state()); }
+  /// The generator state field by field (the struct has padding, whose bytes are undefined).
+  void PutRng(const Rng& rng) {
+    const Rng::State st = rng.state();
+    for (auto word : st.s) Put(word);
+    Put(st.spare_normal);
+    Put(st.has_spare_normal);
+  }
 
  private:
   std::string& out_;
@@ -52,7 +58,13 @@ class StateReader {
     return value;
   }
   void GetArray(double* values, std::size_t n) { Take(values, n * sizeof(double)); }
-  void GetRng(Rng& rng) { rng.set_state(Get<Rng::State>()); }
+  void GetRng(Rng& rng) {
+    Rng::State st{};
+    for (auto& word : st.s) word = Get<std::uint64_t>();
+    st.spare_normal = Get<double>();
+    st.has_spare_normal = Get<bool>();
+    rng.set_state(st);
+  }
   /// @throws Error if bytes are left over.
   void Finish() const {
     if (pos_ != in_.size()) throw Error(who_ + ": the saved state has trailing bytes");

@@ -1,0 +1,55 @@
+// torch.optim.Adam and torch.nn.utils.clip_grad_norm_ on one flat float32 buffer, with torch's
+// arithmetic (tested against libtorch in ppo_test.cc). Torch-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+
+#include "kernels.h"
+
+namespace spotter::agents::ppo {
+
+/// Adam (Kingma & Ba 2015) as torch 1.13 implements it, without weight decay or amsgrad:
+///
+///     m = b1 m + (1 - b1) g;   v = b2 v + (1 - b2) g^2
+///     p -= lr / (1 - b1^t) * m / (sqrt(v) / sqrt(1 - b2^t) + eps)
+struct Adam {
+  Eigen::VectorXf exp_avg;
+  Eigen::VectorXf exp_avg_sq;
+  std::int64_t step = 0;
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double eps = 1e-5;  ///< CleanRL's, not torch's default 1e-8.
+
+  /// Zero moments for `size` parameters.
+  void Reset(std::int64_t size) {
+    exp_avg = Eigen::VectorXf::Zero(size);
+    exp_avg_sq = Eigen::VectorXf::Zero(size);
+    step = 0;
+  }
+
+  /// One step with learning rate `lr`.
+  void Step(float* params, const float* grads, double lr) {
+    ++step;
+    const double bias_correction1 = 1.0 - std::pow(beta1, double(step));
+    const double bias_correction2 = 1.0 - std::pow(beta2, double(step));
+    AdamUpdate(params, exp_avg.data(), exp_avg_sq.data(), grads, exp_avg.size(), float(beta1),
+               float(beta2), float(lr / bias_correction1), float(std::sqrt(bias_correction2)),
+               float(eps));
+  }
+};
+
+/// clip_grad_norm_: scales the gradient by min(1, max_norm / (norm + 1e-6)) where norm is its
+/// Euclidean norm; max_norm <= 0 leaves it alone. Returns the norm before clipping.
+inline double ClipGradNorm(float* grads, std::int64_t size, double max_norm) {
+  Eigen::Map<Eigen::VectorXf> g(grads, size);
+  const double norm = std::sqrt(g.cast<double>().squaredNorm());
+  if (max_norm > 0) {
+    const double coef = max_norm / (norm + 1e-6);
+    if (coef < 1.0) g *= float(coef);
+  }
+  return norm;
+}
+
+}  // namespace spotter::agents::ppo

@@ -1,0 +1,233 @@
+#include "loss.h"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace spotter::agents::ppo {
+namespace {
+
+constexpr double kHalfLog2Pi = 0.91893853320467274178;  // 0.5 * log(2 pi)
+
+}  // namespace
+
+Eigen::VectorXf NormalizeAdvantages(const Eigen::VectorXf& advantages) {
+  const Eigen::Index n = advantages.size();
+  if (n < 2) return advantages;
+  const Eigen::VectorXd a = advantages.cast<double>();
+  const double mean = a.mean();
+  const double std = std::sqrt((a.array() - mean).square().sum() / double(n - 1));
+  return ((a.array() - mean) / (std + 1e-8)).cast<float>().matrix();
+}
+
+/// A second thread that runs one job at a time. A job it has not picked up yet when the caller
+/// is ready to wait is run by the caller instead, so a busy machine costs at most the serial time.
+class EigenGradient::Worker {
+ public:
+  Worker() : thread_([this] { Loop(); }) {}
+  ~Worker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  /// Offers `job` to the worker.
+  void Start(std::function<void()> job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = std::move(job);
+      state_ = State::kOffered;
+    }
+    wake_.notify_one();
+  }
+  /// Runs the job here if the worker has not taken it, else waits for the worker to finish it.
+  void Finish() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (state_ == State::kOffered) {
+      state_ = State::kIdle;
+      lock.unlock();
+      job_();
+      return;
+    }
+    done_.wait(lock, [this] { return state_ == State::kIdle; });
+  }
+
+ private:
+  enum class State { kIdle, kOffered, kRunning };
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return quit_ || state_ == State::kOffered; });
+      if (quit_) return;
+      state_ = State::kRunning;
+      lock.unlock();
+      job_();
+      lock.lock();
+      state_ = State::kIdle;
+      done_.notify_one();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::function<void()> job_;
+  State state_ = State::kIdle;
+  bool quit_ = false;
+  std::thread thread_;
+};
+
+EigenGradient::EigenGradient() = default;
+EigenGradient::~EigenGradient() = default;
+
+void EigenGradient::set_parallel(bool parallel) {
+  if (parallel && !worker_) worker_ = std::make_unique<Worker>();
+  if (!parallel) worker_.reset();
+}
+
+LossStats EigenGradient::Compute(const NetLayout& layout, const float* params,
+                                 const Minibatch& batch, const LossConfig& config, float* grads) {
+  // The actor's and the critic's passes are independent; with a worker they run side by side
+  // and give the same numbers.
+  double value_loss = 0.0;
+  if (worker_) {
+    worker_->Start([&] { value_loss = ValuePart(layout, params, batch, config, grads); });
+  } else {
+    value_loss = ValuePart(layout, params, batch, config, grads);
+  }
+  LossStats stats = PolicyPart(layout, params, batch, config, grads);
+  if (worker_) worker_->Finish();
+  stats.value_loss = value_loss;
+  return stats;
+}
+
+double EigenGradient::ValuePart(const NetLayout& layout, const float* params,
+                                const Minibatch& batch, const LossConfig& config, float* grads) {
+  const Eigen::Index m = batch.obs.cols();
+  const double inv_m = 1.0 / double(m);
+  const double eps = config.clip_coef;
+  MlpForward(layout.critic, params, batch.obs, critic_);
+  d_critic_.resize(1, m);
+  double value_loss = 0.0;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    // Value loss 0.5 (V - R)^2, or with clip_vloss 0.5 max((V - R)^2, (V_clip - R)^2) where
+    // V_clip = V_old + clip(V - V_old, -eps, eps) (CleanRL; the PPO paper's eq. 9 term).
+    const double v = critic_.output(0, j), ret = batch.returns[j], v_old = batch.values[j];
+    const double unclipped = (v - ret) * (v - ret);
+    double d_v = v - ret;
+    if (config.clip_vloss) {
+      const double v_clip = v_old + std::clamp(v - v_old, -eps, eps);
+      const double clipped = (v_clip - ret) * (v_clip - ret);
+      const double through_clip = std::abs(v - v_old) <= eps ? v_clip - ret : 0.0;
+      value_loss += 0.5 * std::max(unclipped, clipped) * inv_m;
+      // torch.max splits the gradient evenly on ties.
+      d_v = unclipped > clipped   ? v - ret
+            : clipped > unclipped ? through_clip
+                                  : 0.5 * (v - ret) + 0.5 * through_clip;
+    } else {
+      value_loss += 0.5 * unclipped * inv_m;
+    }
+    d_critic_(0, j) = static_cast<float>(config.vf_coef * d_v * inv_m);
+  }
+  // Backward pass into the critic's part of the flat gradient.
+  MlpBackward(layout.critic, params, batch.obs, critic_, d_critic_, grads, critic_scratch_);
+  return value_loss;
+}
+
+LossStats EigenGradient::PolicyPart(const NetLayout& layout, const float* params,
+                                    const Minibatch& batch, const LossConfig& config,
+                                    float* grads) {
+  const Eigen::Index m = batch.obs.cols();
+  const double inv_m = 1.0 / double(m);
+  const double eps = config.clip_coef;
+  LossStats stats;
+
+  // Forward pass of the actor on the minibatch.
+  MlpForward(layout.actor, params, batch.obs, actor_);
+  const Eigen::VectorXf adv =
+      config.norm_adv ? NormalizeAdvantages(batch.advantages) : batch.advantages;
+  const Eigen::MatrixXf& out = actor_.output;  // logits or mean, (A x M)
+  const Eigen::Index a_dim = out.rows();
+  d_actor_.resize(a_dim, m);
+
+  // Gaussian: sigma = exp(log_std); the entropy sum_d (0.5 + 0.5 log 2 pi + log_std_d) is the
+  // same for every sample.
+  Eigen::VectorXd log_std, sigma, d_log_std;
+  double gaussian_entropy = 0.0;
+  if (!layout.discrete) {
+    log_std = Eigen::Map<const Eigen::VectorXf>(params + layout.log_std, a_dim).cast<double>();
+    sigma = log_std.array().exp();
+    d_log_std = Eigen::VectorXd::Zero(a_dim);
+    gaussian_entropy = (0.5 + kHalfLog2Pi + log_std.array()).sum();
+  }
+
+  Eigen::VectorXd logp(a_dim), p(a_dim);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    // log pi(a|s) and the entropy: log-softmax of the logits (Categorical), or
+    // sum_d -z_d^2 / 2 - log sigma_d - 0.5 log 2 pi with z = (a - mu) / sigma (Gaussian).
+    double new_logp = 0.0, entropy = 0.0;
+    if (layout.discrete) {
+      const auto z = out.col(j).cast<double>();
+      const double max = z.maxCoeff();
+      const double lse = max + std::log((z.array() - max).exp().sum());
+      logp = z.array() - lse;
+      p = logp.array().exp();
+      entropy = -(p.array() * logp.array()).sum();
+      new_logp = logp[static_cast<Eigen::Index>(batch.actions(0, j))];
+    } else {
+      for (Eigen::Index d = 0; d < a_dim; ++d) {
+        const double zd = (double(batch.actions(d, j)) - double(out(d, j))) / sigma[d];
+        new_logp += -0.5 * zd * zd - log_std[d] - kHalfLog2Pi;
+      }
+      entropy = gaussian_entropy;
+    }
+    stats.entropy += entropy * inv_m;
+
+    // r = exp(log pi - log pi_old); CleanRL's diagnostics.
+    const double log_ratio = new_logp - double(batch.logprobs[j]);
+    const double ratio = std::exp(log_ratio);
+    stats.old_approx_kl += -log_ratio * inv_m;
+    stats.approx_kl += ((ratio - 1.0) - log_ratio) * inv_m;
+    stats.clipfrac += (std::abs(ratio - 1.0) > eps ? 1.0 : 0.0) * inv_m;
+
+    // Clipped surrogate (PPO eq. 7): max(-A r, -A clip(r)). Its gradient in r is -A where the
+    // unclipped term is the larger or r lies inside the clip range, else 0.
+    const double a = adv[j];
+    const double pg1 = -a * ratio, pg2 = -a * std::clamp(ratio, 1.0 - eps, 1.0 + eps);
+    stats.policy_loss += std::max(pg1, pg2) * inv_m;
+    const bool inside = ratio >= 1.0 - eps && ratio <= 1.0 + eps;
+    const double c = (inside || pg1 > pg2) ? -a * ratio * inv_m : 0.0;  // d L / d log pi
+
+    // d L / d outputs: c d log pi / d out, plus -ent_coef / M d H / d out.
+    if (layout.discrete) {
+      // d log pi_a / d z_k = [k = a] - p_k;  d H / d z_k = -p_k (log p_k + H).
+      const auto action = static_cast<Eigen::Index>(batch.actions(0, j));
+      for (Eigen::Index k = 0; k < a_dim; ++k) {
+        const double g = c * ((k == action ? 1.0 : 0.0) - p[k]) +
+                         config.ent_coef * inv_m * p[k] * (logp[k] + entropy);
+        d_actor_(k, j) = static_cast<float>(g);
+      }
+    } else {
+      // d log pi / d mu_d = z_d / sigma_d;  d log pi / d log sigma_d = z_d^2 - 1.
+      for (Eigen::Index d = 0; d < a_dim; ++d) {
+        const double zd = (double(batch.actions(d, j)) - double(out(d, j))) / sigma[d];
+        d_actor_(d, j) = static_cast<float>(c * zd / sigma[d]);
+        d_log_std[d] += c * (zd * zd - 1.0);
+      }
+    }
+  }
+
+  // Backward pass into the actor's part of the flat gradient; the log-std also gets -ent_coef
+  // from d H / d log sigma = 1.
+  MlpBackward(layout.actor, params, batch.obs, actor_, d_actor_, grads, actor_scratch_);
+  if (!layout.discrete) {
+    Eigen::Map<Eigen::VectorXf>(grads + layout.log_std, a_dim) =
+        (d_log_std.array() - config.ent_coef).cast<float>().matrix();
+  }
+  return stats;
+}
+
+}  // namespace spotter::agents::ppo

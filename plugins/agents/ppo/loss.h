@@ -1,0 +1,85 @@
+// The PPO loss of one minibatch and its gradient (Schulman et al. 2017, "Proximal Policy
+// Optimization Algorithms", eq. 7 and 9), computed by hand in Eigen. Torch-free; the autograd
+// version of the same loss is in torch_backend.cc.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "net.h"
+
+namespace spotter::agents::ppo {
+
+/// The loss coefficients, with CleanRL's names.
+struct LossConfig {
+  double clip_coef = 0.2;
+  bool clip_vloss = true;
+  double ent_coef = 0.01;
+  double vf_coef = 0.5;
+  bool norm_adv = true;
+};
+
+/// One minibatch; column (or entry) j is sample j.
+struct Minibatch {
+  Eigen::MatrixXf obs;         ///< Normalized observations, (features x M).
+  Eigen::MatrixXf actions;     ///< Action indices from 0 (1 x M, Discrete) or unclipped samples.
+  Eigen::VectorXf logprobs;    ///< Log-probabilities when acting.
+  Eigen::VectorXf advantages;  ///< GAE advantages, not normalized.
+  Eigen::VectorXf returns;     ///< Advantages plus values.
+  Eigen::VectorXf values;      ///< V(s) when acting.
+};
+
+/// What CleanRL logs of a minibatch.
+struct LossStats {
+  double policy_loss = 0.0;
+  double value_loss = 0.0;
+  double entropy = 0.0;
+  double approx_kl = 0.0;      ///< mean((ratio - 1) - log ratio), Schulman's k3 estimator.
+  double old_approx_kl = 0.0;  ///< mean(-log ratio).
+  double clipfrac = 0.0;       ///< Fraction of samples with |ratio - 1| > clip_coef.
+};
+
+/// The minibatch loss
+///
+///     L = mean(max(-A r, -A clip(r, 1 - eps, 1 + eps)))               clipped surrogate
+///       + vf_coef * 0.5 * mean(max((V - R)^2, (V_clip - R)^2))        (or unclipped)
+///       - ent_coef * mean(H)
+///
+/// with r = exp(log pi(a|s) - log pi_old(a|s)), A normalized per minibatch when norm_adv, and
+/// V_clip = V_old + clip(V - V_old, -eps, eps), and its gradient by a hand-written backward
+/// pass. Keeps its work matrices between calls.
+class EigenGradient {
+ public:
+  EigenGradient();
+  ~EigenGradient();
+  EigenGradient(const EigenGradient&) = delete;
+  EigenGradient& operator=(const EigenGradient&) = delete;
+
+  /// Whether the critic's passes run on a second thread, beside the actor's (same results).
+  void set_parallel(bool parallel);
+
+  /// Writes d L / d params into `grads` (layout.size entries, overwritten).
+  LossStats Compute(const NetLayout& layout, const float* params, const Minibatch& batch,
+                    const LossConfig& config, float* grads);
+
+ private:
+  class Worker;
+  /// The clipped surrogate and the entropy bonus, through the actor (and the log-std).
+  LossStats PolicyPart(const NetLayout& layout, const float* params, const Minibatch& batch,
+                       const LossConfig& config, float* grads);
+  /// The value loss, through the critic; returns it.
+  double ValuePart(const NetLayout& layout, const float* params, const Minibatch& batch,
+                   const LossConfig& config, float* grads);
+
+  MlpTrace actor_, critic_;
+  Eigen::MatrixXf d_actor_, d_critic_;
+  std::vector<Eigen::MatrixXf> actor_scratch_, critic_scratch_;
+  std::unique_ptr<Worker> worker_;
+};
+
+/// Advantages normalized as CleanRL does: (A - mean) / (std + 1e-8), std unbiased; unchanged
+/// for fewer than two samples.
+Eigen::VectorXf NormalizeAdvantages(const Eigen::VectorXf& advantages);
+
+}  // namespace spotter::agents::ppo

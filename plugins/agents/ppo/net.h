@@ -1,0 +1,80 @@
+// The actor-critic's parameters in one flat float32 buffer, and the hand-written Eigen forward and
+// backward passes over it. Torch-free: the buffer's memory belongs to a torch tensor
+// (torch_backend.h), these functions only map it.
+//
+// Layout, in order: the actor's layers, the log-std vector (Box actions only), the critic's
+// layers. Each layer is a weight of shape (out, in) stored row-major, as torch stores
+// nn.Linear.weight, followed by its bias (out). Activations travel as columns: a batch of B
+// inputs is a (in x B) column-major matrix, so h = W x + b.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "spotter/rng.h"
+
+namespace spotter::agents::ppo {
+
+enum class Activation { kTanh, kRelu };
+
+/// A row-major float matrix, the memory order of a torch weight.
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// One nn.Linear inside the flat buffer.
+struct Linear {
+  int in = 0;
+  int out = 0;
+  std::int64_t weight = 0;  ///< Offset of the (out x in) row-major weight.
+  std::int64_t bias = 0;    ///< Offset of the bias.
+};
+
+/// Hidden layers with an activation, then a linear head.
+struct Mlp {
+  std::vector<Linear> layers;  ///< Hidden layers, then the head.
+  Activation activation = Activation::kTanh;
+  int inputs() const { return layers.front().in; }
+  int outputs() const { return layers.back().out; }
+};
+
+/// Separate actor and critic MLPs (and the state-independent log-std for Box actions).
+struct NetLayout {
+  Mlp actor;                  ///< Outputs logits (Discrete) or the Gaussian mean (Box).
+  Mlp critic;                 ///< Outputs V(s).
+  bool discrete = true;       ///< Categorical policy, else diagonal Gaussian.
+  std::int64_t log_std = -1;  ///< Offset of the log-std vector, or -1 (Discrete).
+  std::int64_t size = 0;      ///< Parameters in all.
+};
+
+/// The layout for `inputs` observation features and `outputs` logits or action entries.
+NetLayout MakeNetLayout(int inputs, int outputs, bool discrete, const std::vector<int>& hidden,
+                        Activation activation);
+
+/// CleanRL's layer_init: every weight orthogonal (torch.nn.init.orthogonal_, drawn from `rng`
+/// as the QR of a Gaussian matrix), with gain sqrt(2) on hidden layers, 0.01 on the policy head
+/// and 1 on the value head; biases 0; the log-std set to `init_log_std`. Draws the actor's
+/// layers first, then the critic's.
+void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float* params);
+
+/// The activations of one forward pass, kept for the backward pass.
+struct MlpTrace {
+  std::vector<Eigen::MatrixXf> hidden;  ///< Post-activation outputs of the hidden layers.
+  Eigen::MatrixXf output;               ///< The head's output, (outputs x B).
+};
+
+/// Forward pass of `mlp` on the columns of `x`.
+void MlpForward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eigen::MatrixXf>& x,
+                MlpTrace& trace);
+
+/// Backward pass: from d loss / d output (clobbered) to the weight and bias gradients, written
+/// (not accumulated) into `grads` at the layers' offsets. `scratch` is reused between calls.
+void MlpBackward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eigen::MatrixXf>& x,
+                 const MlpTrace& trace, Eigen::MatrixXf& d_output, float* grads,
+                 std::vector<Eigen::MatrixXf>& scratch);
+
+/// Parses "64,64" into {64, 64}. Returns false unless the text is one or more positive widths
+/// of at most `max_width` separated by commas (spaces around them allowed).
+bool ParseHiddenSizes(const std::string& text, int max_width, std::vector<int>& sizes);
+
+}  // namespace spotter::agents::ppo

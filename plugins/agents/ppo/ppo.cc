@@ -1,0 +1,556 @@
+#include "ppo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <numeric>
+
+#include "gae.h"
+#include "spotter/error.h"
+#include "spotter/io.h"
+#include "spotter/plugin.h"
+#include "state_file.h"
+
+namespace spotter::agents {
+namespace {
+
+using ppo::Activation;
+
+constexpr const char* kWho = "agent 'ppo'";
+constexpr const char* kStateFile = "ppo_state.bin";
+constexpr double kHalfLog2Pi = 0.91893853320467274178;  // 0.5 * log(2 pi)
+constexpr double kClip = 10.0;  // observation and reward clip, as CleanRL's wrappers
+constexpr int kMaxWidth = 4096;
+constexpr std::int64_t kMaxBatch = std::int64_t{1} << 24;  // samples per rollout
+
+std::vector<int> HiddenSizes(const std::string& text) {
+  std::vector<int> sizes;
+  if (!ppo::ParseHiddenSizes(text, kMaxWidth, sizes)) {
+    throw ParamError(std::string(kWho) +
+                     ": 'hidden_sizes' must be a comma-separated list of layer widths in [1, " +
+                     std::to_string(kMaxWidth) + "] such as \"64,64\" (got \"" + text + "\")");
+  }
+  return sizes;
+}
+
+}  // namespace
+
+ParamSchema Ppo::Schema() {
+  return ParamSchema()
+      .Int("num_envs", 4, "", "env instances stepped side by side")
+      .Range(1, 4096)
+      .Int("num_steps", 128, "", "steps of each env instance per rollout")
+      .Range(1, 1000000)
+      .Int("update_epochs", 4, "", "passes over the rollout per update")
+      .Range(1, 1000)
+      .Int("num_minibatches", 4, "", "minibatches per epoch (must divide num_steps * num_envs)")
+      .Range(1, 1000000)
+      .Double("learning_rate", 2.5e-4, "", "Adam learning rate (the start value when annealed)")
+      .Range(0, 1)
+      .Bool("anneal_lr", true, "anneal the learning rate linearly to 0 over the planned steps")
+      .Double("gamma", 0.99, "", "discount factor")
+      .Range(0, 1)
+      .Double("gae_lambda", 0.95, "", "GAE lambda")
+      .Range(0, 1)
+      .Double("clip_coef", 0.2, "", "surrogate clipping coefficient epsilon")
+      .Range(0, 1)
+      .Bool("clip_vloss", true, "clip the value loss around the rollout's values")
+      .Double("ent_coef", 0.01, "", "entropy bonus coefficient")
+      .Range(0, 10)
+      .Double("vf_coef", 0.5, "", "value loss coefficient")
+      .Range(0, 100)
+      .Double("max_grad_norm", 0.5, "", "global gradient norm clip (0: no clipping)")
+      .Range(0, 1e6)
+      .Double("target_kl", 0.0, "",
+              "stop the update when a minibatch's approx_kl exceeds it (0: off)")
+      .Range(0, 100)
+      .Bool("norm_adv", true, "normalize advantages per minibatch")
+      .Bool("norm_obs", false, "normalize observations by running mean and variance (clip 10)")
+      .Bool("norm_reward", false,
+            "scale rewards by the running std of the discounted return (clip 10)")
+      .String("hidden_sizes", "64,64",
+              "widths of the hidden layers of actor and critic, e.g. 64,64")
+      .Choice("activation", "tanh", {"tanh", "relu"}, "activation of the hidden layers")
+      .Double("init_log_std", 0.0, "", "initial log standard deviation of Gaussian actions (Box)")
+      .Range(-20, 5)
+      .Choice("backend", "eigen", {"eigen", "torch"},
+              "update by hand-written Eigen passes or by libtorch autograd (same algorithm)");
+}
+
+Ppo::Ppo(const ParamValues& values)
+    : num_envs_(static_cast<int>(values.GetInt("num_envs"))),
+      num_steps_(static_cast<int>(values.GetInt("num_steps"))),
+      update_epochs_(static_cast<int>(values.GetInt("update_epochs"))),
+      num_minibatches_(static_cast<int>(values.GetInt("num_minibatches"))),
+      learning_rate_(values.GetDouble("learning_rate")),
+      anneal_lr_(values.GetBool("anneal_lr")),
+      gamma_(values.GetDouble("gamma")),
+      gae_lambda_(values.GetDouble("gae_lambda")),
+      loss_{values.GetDouble("clip_coef"), values.GetBool("clip_vloss"),
+            values.GetDouble("ent_coef"), values.GetDouble("vf_coef"), values.GetBool("norm_adv")},
+      max_grad_norm_(values.GetDouble("max_grad_norm")),
+      target_kl_(values.GetDouble("target_kl")),
+      norm_obs_(values.GetBool("norm_obs")),
+      norm_reward_(values.GetBool("norm_reward")),
+      hidden_(HiddenSizes(values.GetString("hidden_sizes"))),
+      activation_(values.GetString("activation") == "relu" ? Activation::kRelu : Activation::kTanh),
+      init_log_std_(values.GetDouble("init_log_std")),
+      eigen_backend_(values.GetString("backend") == "eigen") {
+  const std::int64_t batch = std::int64_t{num_steps_} * num_envs_;
+  if (batch > kMaxBatch) {
+    throw ParamError(std::string(kWho) + ": 'num_steps * num_envs' must be at most " +
+                     std::to_string(kMaxBatch) + " (got " + std::to_string(num_steps_) + " * " +
+                     std::to_string(num_envs_) + ")");
+  }
+  if (batch % num_minibatches_ != 0) {
+    throw ParamError(std::string(kWho) +
+                     ": 'num_steps * num_envs' must be divisible by 'num_minibatches' (got " +
+                     std::to_string(num_steps_) + " * " + std::to_string(num_envs_) + " and " +
+                     std::to_string(num_minibatches_) + ")");
+  }
+}
+
+Ppo::~Ppo() = default;
+
+void Ppo::RequireInitialized(const char* call) const {
+  if (!initialized_) throw ContractError(std::string(kWho) + ": " + call + " before Initialize()");
+}
+
+void Ppo::Initialize(const AgentSetup& setup) {
+  const auto* obs_box = std::get_if<Box>(&setup.observation_space);
+  if (obs_box == nullptr) {
+    throw CompatibilityError(std::string(kWho) + ": observation space " +
+                             Describe(setup.observation_space) + " is not supported; use a Box");
+  }
+  obs_size_ = static_cast<int>(obs_box->size());
+  int outputs = 0;
+  if (const auto* d = std::get_if<Discrete>(&setup.action_space)) {
+    discrete_ = true;
+    discrete_start_ = d->start;
+    outputs = static_cast<int>(d->n);
+  } else {
+    const auto& box = std::get<Box>(setup.action_space);
+    discrete_ = false;
+    action_low_ = box.low;
+    action_high_ = box.high;
+    outputs = static_cast<int>(box.size());
+  }
+  if (obs_size_ == 0 || outputs == 0) {
+    throw CompatibilityError(std::string(kWho) + ": empty observation or action space (" +
+                             Describe(setup.observation_space) + ", " +
+                             Describe(setup.action_space) + ")");
+  }
+  ppo::SetThreads(setup.threads);
+  eigen_.set_parallel(eigen_backend_ && setup.threads >= 2);
+
+  // Networks, initialized from the agent's own generator (CleanRL's layer_init).
+  rng_.Seed(setup.seed);
+  layout_ = ppo::MakeNetLayout(obs_size_, outputs, discrete_, hidden_, activation_);
+  net_ = std::make_unique<ppo::TorchNet>(layout_);
+  ppo::InitializeNet(layout_, init_log_std_, rng_, net_->params());
+  adam_.Reset(layout_.size);
+
+  // num_updates = total_steps / (num_envs * num_steps), as CleanRL.
+  const std::int64_t batch = std::int64_t{num_steps_} * num_envs_;
+  num_updates_ = setup.total_steps > 0 ? std::max<std::int64_t>(1, setup.total_steps / batch) : 0;
+  update_ = 0;
+  obs_rms_.Reset(obs_size_);
+  return_rms_.Reset(1);
+  discounted_return_ = Eigen::VectorXd::Zero(num_envs_);
+
+  const int n = num_steps_ * num_envs_;
+  rollout_.obs = Eigen::MatrixXf::Zero(obs_size_, n);
+  rollout_.actions = Eigen::MatrixXf::Zero(discrete_ ? 1 : outputs, n);
+  for (Eigen::VectorXf* v :
+       {&rollout_.logprobs, &rollout_.values, &rollout_.rewards, &rollout_.next_values})
+    *v = Eigen::VectorXf::Zero(n);
+  rollout_.terminated.assign(n, 0);
+  rollout_.truncated.assign(n, 0);
+  rollout_.step = 0;
+  rollout_.pending = false;
+  rollout_.proposed = Eigen::MatrixXd::Zero(discrete_ ? 1 : outputs, num_envs_);
+  initialized_ = true;
+}
+
+void Ppo::Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                    Eigen::Ref<Eigen::MatrixXf> out) const {
+  if (!norm_obs_) {
+    out = observations.cast<float>();
+    return;
+  }
+  // Gymnasium NormalizeObservation: (x - mean) / sqrt(var + 1e-8), clipped to [-10, 10].
+  for (Eigen::Index j = 0; j < observations.cols(); ++j)
+    for (Eigen::Index i = 0; i < observations.rows(); ++i)
+      out(i, j) = static_cast<float>(
+          ppo::NormalizeEntry(observations(i, j), obs_rms_.mean[i], obs_rms_.var[i], kClip));
+}
+
+void Ppo::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values) {
+  if (!eigen_backend_) {
+    net_->Forward(x, actor ? &actor_out_ : nullptr, values ? &values_ : nullptr);
+    return;
+  }
+  // Eigen over the torch tensor's memory: the same weights, without torch's per-op overhead.
+  if (actor) {
+    ppo::MlpForward(layout_.actor, net_->params(), x, actor_trace_);
+    actor_out_ = actor_trace_.output;
+  }
+  if (values) {
+    ppo::MlpForward(layout_.critic, net_->params(), x, critic_trace_);
+    values_ = critic_trace_.output.row(0).transpose();
+  }
+}
+
+double Ppo::ChooseAction(Eigen::Index j, bool deterministic, Eigen::Ref<Eigen::VectorXf> stored,
+                         Eigen::Ref<Eigen::VectorXd> action) {
+  const auto out = actor_out_.col(j);
+  if (discrete_) {
+    // Categorical(logits): the argmax, or an inverse-CDF draw from softmax(logits).
+    Eigen::Index k = 0;
+    const double max = double(out.maxCoeff(&k));
+    double log_prob = 0.0;
+    if (!deterministic) {
+      double sum = 0.0;
+      for (Eigen::Index i = 0; i < out.size(); ++i) sum += std::exp(double(out[i]) - max);
+      const double u = rng_.Uniform01() * sum;
+      double cumulative = 0.0;
+      k = out.size() - 1;
+      for (Eigen::Index i = 0; i < out.size() - 1; ++i) {
+        cumulative += std::exp(double(out[i]) - max);
+        if (u < cumulative) {
+          k = i;
+          break;
+        }
+      }
+      log_prob = double(out[k]) - max - std::log(sum);
+    }
+    stored[0] = static_cast<float>(k);
+    action[0] = static_cast<double>(discrete_start_ + k);
+    return log_prob;
+  }
+  // Normal(mu, exp(log_std)): the mean, or mu + sigma * N(0, 1). The log-probability is of the
+  // unclipped sample; the action returned is clipped to the Box.
+  const float* log_std = net_->params() + layout_.log_std;
+  double log_prob = 0.0;
+  for (Eigen::Index d = 0; d < out.size(); ++d) {
+    float a = out[d];
+    if (!deterministic) {
+      const double sigma = std::exp(double(log_std[d]));
+      a = static_cast<float>(double(out[d]) + sigma * rng_.Normal());
+      const double z = (double(a) - double(out[d])) / sigma;
+      log_prob += -0.5 * z * z - double(log_std[d]) - kHalfLog2Pi;
+    }
+    stored[d] = a;
+    action[d] = std::clamp(double(a), action_low_[d], action_high_[d]);
+  }
+  return log_prob;
+}
+
+void Ppo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::MatrixXd& actions) {
+  RequireInitialized("Act()");
+  if (observations.rows() != obs_size_) {
+    throw ContractError(std::string(kWho) + ": Act() got observations of " +
+                        std::to_string(observations.rows()) + " entries; the space has " +
+                        std::to_string(obs_size_));
+  }
+  const Eigen::Index cols = observations.cols();
+  const Eigen::Index action_rows = discrete_ ? 1 : layout_.actor.outputs();
+  actions.resize(action_rows, cols);
+  if (deterministic) {
+    // Evaluation: frozen statistics, the mode of the policy, nothing stored.
+    x_.resize(obs_size_, cols);
+    Normalize(observations, x_);
+    Forward(x_, true, false);
+    stored_.resize(action_rows);
+    for (Eigen::Index j = 0; j < cols; ++j) ChooseAction(j, true, stored_, actions.col(j));
+    return;
+  }
+  if (cols != num_envs_) {
+    throw ContractError(std::string(kWho) +
+                        ": a training Act() needs one column per env instance (" +
+                        std::to_string(num_envs_) + "), got " + std::to_string(cols));
+  }
+  if (rollout_.step == num_steps_) {
+    throw ContractError(std::string(kWho) + ": Act() on a full rollout; call Update() first");
+  }
+  // Update the observation statistics with this step's observations, then normalize them into
+  // the rollout slot of this step (Gymnasium NormalizeObservation order).
+  if (norm_obs_) obs_rms_.Update(observations);
+  const Eigen::Index first = Eigen::Index{rollout_.step} * num_envs_;
+  auto x = rollout_.obs.middleCols(first, num_envs_);
+  Normalize(observations, x);
+  Forward(x, true, true);
+  for (Eigen::Index j = 0; j < cols; ++j) {
+    const Eigen::Index i = first + j;
+    rollout_.logprobs[i] =
+        static_cast<float>(ChooseAction(j, false, rollout_.actions.col(i), actions.col(j)));
+    rollout_.values[i] = values_[j];
+  }
+  rollout_.proposed = actions;
+  rollout_.pending = true;
+}
+
+bool Ppo::Observe(const TransitionBatch& batch) {
+  RequireInitialized("Observe()");
+  const Eigen::Index e_count = num_envs_;
+  if (batch.next_observations.cols() != e_count || batch.rewards.size() != e_count ||
+      batch.terminated.size() != std::size_t(e_count) ||
+      batch.truncated.size() != std::size_t(e_count) ||
+      batch.next_observations.rows() != obs_size_) {
+    throw ContractError(std::string(kWho) + ": Observe() needs one column per env instance (" +
+                        std::to_string(num_envs_) + ") of the observation size");
+  }
+  if (!rollout_.pending) {
+    throw ContractError(std::string(kWho) + ": Observe() without a training Act() before it");
+  }
+  if (batch.actions != rollout_.proposed) {
+    throw ContractError(std::string(kWho) +
+                        ": Observe() got other actions than the last training Act() proposed");
+  }
+  const int t = rollout_.step;
+  const Eigen::Index first = Eigen::Index{t} * num_envs_;
+
+  // Reward scaling (Gymnasium NormalizeReward): G = gamma G + r per env instance, the running
+  // variance of G over all of them, r / sqrt(var + 1e-8) clipped to [-10, 10]. G restarts after
+  // the last step of each episode.
+  if (norm_reward_) {
+    discounted_return_ = discounted_return_ * gamma_ + batch.rewards;
+    return_rms_.Update(discounted_return_.transpose());
+  }
+  const double scale = norm_reward_ ? 1.0 / std::sqrt(return_rms_.var[0] + 1e-8) : 1.0;
+  std::vector<Eigen::Index>& bootstrap = bootstrap_;  // columns whose V(s'_t) is needed now
+  bootstrap.clear();
+  for (Eigen::Index e = 0; e < e_count; ++e) {
+    const Eigen::Index i = first + e;
+    const bool terminated = batch.terminated[e], truncated = batch.truncated[e];
+    rollout_.rewards[i] = static_cast<float>(
+        norm_reward_ ? std::clamp(batch.rewards[e] * scale, -kClip, kClip) : batch.rewards[e]);
+    rollout_.terminated[i] = terminated;
+    rollout_.truncated[i] = truncated;
+    rollout_.next_values[i] = 0.0f;
+    if (terminated || truncated) discounted_return_[e] = 0.0;
+    // A truncated episode bootstraps from its final observation; at the last step of the
+    // rollout every unfinished episode bootstraps from the observation it continues from.
+    if (!terminated && (truncated || t == num_steps_ - 1)) bootstrap.push_back(e);
+  }
+  if (!bootstrap.empty()) {
+    Eigen::MatrixXd& next = next_obs_;
+    next.resize(obs_size_, Eigen::Index(bootstrap.size()));
+    for (std::size_t k = 0; k < bootstrap.size(); ++k)
+      next.col(Eigen::Index(k)) = batch.next_observations.col(bootstrap[k]);
+    x_.resize(obs_size_, next.cols());
+    Normalize(next, x_);
+    Forward(x_, false, true);
+    for (std::size_t k = 0; k < bootstrap.size(); ++k)
+      rollout_.next_values[first + bootstrap[k]] = values_[Eigen::Index(k)];
+  }
+  rollout_.pending = false;
+  ++rollout_.step;
+  return rollout_.step == num_steps_;
+}
+
+std::vector<Metric> Ppo::Update() {
+  RequireInitialized("Update()");
+  if (rollout_.step < num_steps_) return {};
+  const int n = num_steps_ * num_envs_;
+  Rollout& r = rollout_;
+
+  // V(s'_t) inside an episode is the value of the next step's observation, V(s_{t+1}).
+  for (int i = 0; i + num_envs_ < n; ++i) {
+    if (!r.terminated[i] && !r.truncated[i]) r.next_values[i] = r.values[i + num_envs_];
+  }
+  // GAE (Schulman et al. 2016, eq. 16) with time-limit bootstrapping; see gae.h.
+  Eigen::VectorXf advantages(n), returns(n);
+  ppo::ComputeGae(num_steps_, num_envs_, gamma_, gae_lambda_, r.rewards.data(), r.values.data(),
+                  r.next_values.data(), r.terminated.data(), r.truncated.data(), advantages.data(),
+                  returns.data());
+
+  // Linear annealing: lr = (1 - (update - 1) / num_updates) * learning_rate.
+  ++update_;
+  double lr = learning_rate_;
+  if (anneal_lr_ && num_updates_ > 0) {
+    const double frac = 1.0 - double(update_ - 1) / double(num_updates_);
+    lr = std::max(0.0, frac) * learning_rate_;
+  }
+
+  // K epochs of minibatch optimization over the rollout (PPO, Algorithm 1): each epoch draws a
+  // fresh permutation (Fisher-Yates from the agent's generator) and cuts it into minibatches.
+  const int mb_size = n / num_minibatches_;
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  ppo::Minibatch& mb = minibatch_;
+  mb.obs.resize(obs_size_, mb_size);
+  mb.actions.resize(r.actions.rows(), mb_size);
+  for (Eigen::VectorXf* v : {&mb.logprobs, &mb.advantages, &mb.returns, &mb.values})
+    v->resize(mb_size);
+  ppo::LossStats last;
+  double clipfrac_sum = 0.0;
+  int minibatches = 0;
+  bool stop = false;
+  for (int epoch = 0; epoch < update_epochs_ && !stop; ++epoch) {
+    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[rng_.UniformInt(i + 1)]);
+    for (int start = 0; start < n && !stop; start += mb_size) {
+      for (int j = 0; j < mb_size; ++j) {
+        const int k = order[start + j];
+        mb.obs.col(j) = r.obs.col(k);
+        mb.actions.col(j) = r.actions.col(k);
+        mb.logprobs[j] = r.logprobs[k];
+        mb.advantages[j] = advantages[k];
+        mb.returns[j] = returns[k];
+        mb.values[j] = r.values[k];
+      }
+      // L = L^CLIP + vf_coef L^VF - ent_coef S (PPO eq. 9, signs for minimization; loss.h),
+      // and its gradient, by hand (eigen) or by autograd (torch).
+      last = eigen_backend_ ? eigen_.Compute(layout_, net_->params(), mb, loss_, net_->grads())
+                            : net_->Gradient(mb, loss_);
+      // Global gradient-norm clipping: g *= min(1, max_grad_norm / (|g| + 1e-6)).
+      ppo::ClipGradNorm(net_->grads(), layout_.size, max_grad_norm_);
+      // Adam (Kingma & Ba 2015) on the one flat parameter tensor.
+      adam_.Step(net_->params(), net_->grads(), lr);
+      clipfrac_sum += last.clipfrac;
+      ++minibatches;
+      // KL early stop: approx_kl = mean((r - 1) - log r) of this minibatch above target_kl ends
+      // the update, all epochs included.
+      stop = target_kl_ > 0 && last.approx_kl > target_kl_;
+    }
+  }
+
+  // Explained variance of the rollout's values: 1 - Var(R - V) / Var(R) (0 if Var(R) = 0).
+  const Eigen::ArrayXd ret = returns.cast<double>().array(), val = r.values.cast<double>().array();
+  const double var_y = (ret - ret.mean()).square().mean();
+  const Eigen::ArrayXd diff = ret - val;
+  const double explained = var_y > 0 ? 1.0 - (diff - diff.mean()).square().mean() / var_y : 0.0;
+
+  r.step = 0;
+  return {{"charts/learning_rate", lr},
+          {"losses/value_loss", last.value_loss},
+          {"losses/policy_loss", last.policy_loss},
+          {"losses/entropy", last.entropy},
+          {"losses/old_approx_kl", last.old_approx_kl},
+          {"losses/approx_kl", last.approx_kl},
+          {"losses/clipfrac", clipfrac_sum / std::max(1, minibatches)},
+          {"losses/explained_variance", explained}};
+}
+
+void Ppo::Save(const std::filesystem::path& dir) const {
+  RequireInitialized("Save()");
+  ppo::Writer w;
+  // What must match on Load().
+  w.Put(obs_size_);
+  w.Put(static_cast<std::int32_t>(discrete_));
+  w.Put(layout_.actor.outputs());
+  w.Put(num_envs_);
+  w.Put(num_steps_);
+  w.PutArray(hidden_.data(), hidden_.size());
+  w.Put(static_cast<std::int32_t>(activation_));
+  w.Put(static_cast<std::int64_t>(layout_.size));
+  // Weights, Adam, statistics, generator, counters.
+  w.PutArray(net_->params(), static_cast<std::size_t>(layout_.size));
+  w.Put(adam_.step);
+  w.PutMatrix(adam_.exp_avg);
+  w.PutMatrix(adam_.exp_avg_sq);
+  for (const auto* rms : {&obs_rms_, &return_rms_}) {
+    w.PutMatrix(rms->mean);
+    w.PutMatrix(rms->var);
+    w.Put(rms->count);
+  }
+  w.PutMatrix(discounted_return_);
+  const Rng::State st = rng_.state();  // field by field: no padding bytes in the file
+  for (std::uint64_t word : st.s) w.Put(word);
+  w.Put(st.spare_normal);
+  w.Put(st.has_spare_normal);
+  w.Put(update_);
+  // The rollout as it stands, including a pending step.
+  const Rollout& r = rollout_;
+  w.Put(r.step);
+  w.Put(r.pending);
+  for (const auto* m : {&r.obs, &r.actions}) w.PutMatrix(*m);
+  for (const auto* v : {&r.logprobs, &r.values, &r.rewards, &r.next_values}) w.PutMatrix(*v);
+  w.PutArray(r.terminated.data(), r.terminated.size());
+  w.PutArray(r.truncated.data(), r.truncated.size());
+  w.PutMatrix(r.proposed);
+
+  WriteFileAtomic(dir / kStateFile, ppo::FrameState(w.out));
+}
+
+void Ppo::Load(const std::filesystem::path& dir) {
+  RequireInitialized("Load()");
+  const std::string path = (dir / kStateFile).string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(std::string(kWho) + ": cannot read '" + path + "'");
+  const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string payload = ppo::UnframeState(content, path);
+  ppo::Reader rd(payload, path);
+  const auto obs_size = rd.Get<int>();
+  const auto discrete = rd.Get<std::int32_t>();
+  const auto outputs = rd.Get<int>();
+  const auto num_envs = rd.Get<int>();
+  const auto num_steps = rd.Get<int>();
+  const auto layers = rd.Peek<std::uint64_t>();
+  if (layers > 1000) rd.Fail("its hidden layer count is out of range");
+  std::vector<int> hidden(static_cast<std::size_t>(layers));
+  rd.GetArray(hidden.data(), hidden.size());
+  const auto activation = rd.Get<std::int32_t>();
+  const auto size = rd.Get<std::int64_t>();
+  if (obs_size != obs_size_ || bool(discrete) != discrete_ || outputs != layout_.actor.outputs() ||
+      num_envs != num_envs_ || num_steps != num_steps_ || hidden != hidden_ ||
+      activation != static_cast<std::int32_t>(activation_) || size != layout_.size) {
+    std::string widths;
+    for (int h : hidden) widths += (widths.empty() ? "" : ",") + std::to_string(h);
+    rd.Fail("it was saved by an agent of another shape (" + std::to_string(obs_size) +
+            " observation entries, " + std::to_string(outputs) +
+            (discrete ? " actions" : " action entries") + ", num_envs " + std::to_string(num_envs) +
+            ", num_steps " + std::to_string(num_steps) + ", hidden_sizes \"" + widths +
+            "\", activation " + (activation == 1 ? "relu" : "tanh") + ")");
+  }
+  // Read everything into copies first, so that a failure leaves the agent as it was.
+  std::vector<float> params(static_cast<std::size_t>(size));
+  rd.GetArray(params.data(), params.size());
+  ppo::Adam adam = adam_;
+  adam.step = rd.Get<std::int64_t>();
+  rd.GetMatrix(adam.exp_avg, size, 1);
+  rd.GetMatrix(adam.exp_avg_sq, size, 1);
+  ppo::RunningMeanStd obs_rms, return_rms;
+  for (auto* rms : {&obs_rms, &return_rms}) {
+    const Eigen::Index k = rms == &obs_rms ? obs_size_ : 1;
+    rd.GetMatrix(rms->mean, k, 1);
+    rd.GetMatrix(rms->var, k, 1);
+    rms->count = rd.Get<double>();
+  }
+  Eigen::VectorXd discounted;
+  rd.GetMatrix(discounted, num_envs_, 1);
+  Rng::State rng_state{};
+  for (std::uint64_t& word : rng_state.s) word = rd.Get<std::uint64_t>();
+  rng_state.spare_normal = rd.Get<double>();
+  rng_state.has_spare_normal = rd.Get<bool>();
+  const auto update = rd.Get<std::int64_t>();
+  Rollout r;
+  r.step = rd.Get<int>();
+  r.pending = rd.Get<bool>();
+  if (r.step < 0 || r.step > num_steps_) rd.Fail("its rollout step is out of range");
+  const Eigen::Index n = Eigen::Index{num_steps_} * num_envs_;
+  rd.GetMatrix(r.obs, obs_size_, n);
+  rd.GetMatrix(r.actions, rollout_.actions.rows(), n);
+  for (auto* v : {&r.logprobs, &r.values, &r.rewards, &r.next_values}) rd.GetMatrix(*v, n, 1);
+  r.terminated.resize(n);
+  r.truncated.resize(n);
+  rd.GetArray(r.terminated.data(), r.terminated.size());
+  rd.GetArray(r.truncated.data(), r.truncated.size());
+  rd.GetMatrix(r.proposed, rollout_.proposed.rows(), num_envs_);
+  rd.Finish();
+
+  std::copy(params.begin(), params.end(), net_->params());
+  adam_ = std::move(adam);
+  obs_rms_ = std::move(obs_rms);
+  return_rms_ = std::move(return_rms);
+  discounted_return_ = std::move(discounted);
+  rng_.set_state(rng_state);
+  update_ = update;
+  rollout_ = std::move(r);
+}
+
+}  // namespace spotter::agents
+
+SPOTTER_PLUGIN(spotter::agents::Ppo, kAgent, "ppo", "1.0.0",
+               "Proximal Policy Optimization (CleanRL's), Categorical or Gaussian policy")

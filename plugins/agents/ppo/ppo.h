@@ -1,0 +1,121 @@
+// The PPO agent (plugin "ppo"). Torch-free header: libtorch stays inside torch_backend.cc.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adam.h"
+#include "loss.h"
+#include "net.h"
+#include "running_stats.h"
+#include "spotter/agent.h"
+#include "spotter/params.h"
+#include "spotter/rng.h"
+#include "torch_backend.h"
+
+namespace spotter::agents {
+
+/// Proximal Policy Optimization (Schulman et al. 2017) as CleanRL's ppo.py and
+/// ppo_continuous_action.py implement it: separate actor and critic MLPs, a Categorical policy
+/// for Discrete actions and a diagonal Gaussian with a state-independent log-std for Box
+/// actions, GAE with time-limit bootstrapping, the clipped surrogate with an optional clipped
+/// value loss, entropy bonus, per-minibatch advantage normalization, global gradient clipping,
+/// Adam with linear learning-rate annealing, optional KL early stop, and optional running
+/// observation normalization and reward scaling. Every random draw comes from one spotter::Rng
+/// seeded by Initialize(). The update runs by hand in Eigen (backend=eigen) or through libtorch
+/// autograd (backend=torch) on the same flat parameter tensor.
+class Ppo final : public Agent {
+ public:
+  static ParamSchema Schema();
+  /// @throws ParamError for a bad hidden_sizes or a batch not divisible into minibatches.
+  explicit Ppo(const ParamValues& values);
+  ~Ppo() override;
+
+  // Agent.
+  void Initialize(const AgentSetup& setup) override;
+  int num_envs() const override { return num_envs_; }
+  void Act(const Eigen::MatrixXd& observations, bool deterministic,
+           Eigen::MatrixXd& actions) override;
+  bool Observe(const TransitionBatch& batch) override;
+  std::vector<Metric> Update() override;
+  void Save(const std::filesystem::path& dir) const override;
+  void Load(const std::filesystem::path& dir) override;
+
+ private:
+  /// The rollout buffer. Entry (t, e) of step t and env instance e sits at column or index
+  /// t * num_envs + e.
+  struct Rollout {
+    Eigen::MatrixXf obs;          ///< Normalized observations acted on, (features x N).
+    Eigen::MatrixXf actions;      ///< Action indices (1 x N) or *unclipped* Gaussian samples.
+    Eigen::VectorXf logprobs;     ///< log pi(a|s) of the stored actions.
+    Eigen::VectorXf values;       ///< V(s_t).
+    Eigen::VectorXf rewards;      ///< Training rewards, scaled when norm_reward.
+    Eigen::VectorXf next_values;  ///< V(s'_t) where Observe() computed it (see Update()).
+    std::vector<std::uint8_t> terminated, truncated;
+    int step = 0;              ///< Steps stored, 0..num_steps.
+    bool pending = false;      ///< A training Act() filled slot `step`, awaiting Observe().
+    Eigen::MatrixXd proposed;  ///< What that Act() returned, to check Observe() against.
+  };
+
+  void RequireInitialized(const char* call) const;
+  /// Observation normalization (frozen: no statistics update) into float columns.
+  void Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                 Eigen::Ref<Eigen::MatrixXf> out) const;
+  /// Actor outputs into actor_out_ and/or values into values_, with the chosen backend.
+  void Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values);
+  /// Writes the action of column `j` of actor_out_ into `action`; stores the sample (index or
+  /// unclipped value) in `stored` and returns its log-probability (0 when deterministic).
+  double ChooseAction(Eigen::Index j, bool deterministic, Eigen::Ref<Eigen::VectorXf> stored,
+                      Eigen::Ref<Eigen::VectorXd> action);
+
+  // Parameters.
+  const int num_envs_;
+  const int num_steps_;
+  const int update_epochs_;
+  const int num_minibatches_;
+  const double learning_rate_;
+  const bool anneal_lr_;
+  const double gamma_;
+  const double gae_lambda_;
+  const ppo::LossConfig loss_;
+  const double max_grad_norm_;
+  const double target_kl_;
+  const bool norm_obs_;
+  const bool norm_reward_;
+  const std::vector<int> hidden_;
+  const ppo::Activation activation_;
+  const double init_log_std_;
+  const bool eigen_backend_;
+
+  // Set by Initialize().
+  bool initialized_ = false;
+  int obs_size_ = 0;
+  bool discrete_ = true;
+  std::int64_t discrete_start_ = 0;
+  Eigen::VectorXd action_low_, action_high_;
+  std::int64_t num_updates_ = 0;  ///< For annealing; 0 when the training length is unknown.
+  ppo::NetLayout layout_;
+  std::unique_ptr<ppo::TorchNet> net_;
+  ppo::EigenGradient eigen_;
+  ppo::Adam adam_;
+  Rng rng_;
+  ppo::RunningMeanStd obs_rms_;
+  ppo::RunningMeanStd return_rms_;
+  Eigen::VectorXd discounted_return_;  ///< Per env instance, for reward scaling.
+  std::int64_t update_ = 0;            ///< Updates done.
+  Rollout rollout_;
+
+  // Work space.
+  ppo::MlpTrace actor_trace_, critic_trace_;
+  Eigen::MatrixXf actor_out_, x_;
+  Eigen::VectorXf values_, stored_;
+  Eigen::MatrixXd next_obs_;
+  std::vector<Eigen::Index> bootstrap_;
+  ppo::Minibatch minibatch_;
+};
+
+}  // namespace spotter::agents

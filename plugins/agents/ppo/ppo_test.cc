@@ -1,0 +1,543 @@
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "adam.h"
+#include "gae.h"
+#include "loss.h"
+#include "net.h"
+#include "spotter/registry.h"
+#include "spotter/rng.h"
+#include "torch_backend.h"
+
+namespace spotter {
+namespace {
+
+namespace fs = std::filesystem;
+using agents::ppo::ComputeGae;
+
+// ---- GAE, against numbers computed by hand -----------------------------------------------------
+
+struct Gae {
+  std::vector<double> advantages, returns;
+};
+Gae RunGae(int steps, int envs, double gamma, double lambda, std::vector<double> rewards,
+           std::vector<double> values, std::vector<double> next_values,
+           std::vector<std::uint8_t> terminated, std::vector<std::uint8_t> truncated) {
+  Gae out{std::vector<double>(rewards.size()), std::vector<double>(rewards.size())};
+  ComputeGae(steps, envs, gamma, lambda, rewards.data(), values.data(), next_values.data(),
+             terminated.data(), truncated.data(), out.advantages.data(), out.returns.data());
+  return out;
+}
+
+void ExpectNear(const std::vector<double>& actual, const std::vector<double>& expected) {
+  ASSERT_EQ(actual.size(), expected.size());
+  for (std::size_t i = 0; i < actual.size(); ++i) EXPECT_NEAR(actual[i], expected[i], 1e-12) << i;
+}
+
+TEST(Gae, GammaOneLambdaOneTerminatedEpisodeGivesMonteCarloReturns) {
+  // r = [1, 1, 1], V = [0.5, 0.4, 0.3], terminated at t = 2 (V(s'_2) = 9 must be ignored).
+  //   delta_2 = 1 - 0.3 = 0.7                 A_2 = 0.7
+  //   delta_1 = 1 + 0.3 - 0.4 = 0.9           A_1 = 0.9 + 0.7 = 1.6
+  //   delta_0 = 1 + 0.4 - 0.5 = 0.9           A_0 = 0.9 + 1.6 = 2.5
+  //   R = A + V = [3, 2, 1], the undiscounted returns to the end.
+  const auto g =
+      RunGae(3, 1, 1.0, 1.0, {1, 1, 1}, {0.5, 0.4, 0.3}, {0.4, 0.3, 9}, {0, 0, 1}, {0, 0, 0});
+  ExpectNear(g.advantages, {2.5, 1.6, 0.7});
+  ExpectNear(g.returns, {3, 2, 1});
+}
+
+TEST(Gae, GammaOneLambdaPointNine) {
+  // The same episode with lambda = 0.9: the deltas are unchanged (0.9, 0.9, 0.7).
+  //   A_2 = 0.7;  A_1 = 0.9 + 0.9 * 0.7 = 1.53;  A_0 = 0.9 + 0.9 * 1.53 = 2.277
+  //   R = [2.777, 1.93, 1.0]
+  const auto g =
+      RunGae(3, 1, 1.0, 0.9, {1, 1, 1}, {0.5, 0.4, 0.3}, {0.4, 0.3, 9}, {0, 0, 1}, {0, 0, 0});
+  ExpectNear(g.advantages, {2.277, 1.53, 0.7});
+  ExpectNear(g.returns, {2.777, 1.93, 1.0});
+}
+
+TEST(Gae, TruncatedEpisodeBootstrapsFromItsFinalObservation) {
+  // gamma 0.99, lambda 0.9. r = [1, 2, 0.5], V = [1, 2, 3]; the episode is truncated at t = 1
+  // with V(final observation) = 5; a new episode starts at t = 2 and is cut by the end of the
+  // rollout with V(s'_2) = 4.
+  //   t = 2: delta = 0.5 + 0.99 * 4 - 3 = 1.46                          A_2 = 1.46
+  //   t = 1: delta = 2 + 0.99 * 5 - 2 = 4.95; done, so A_1 = 4.95 (no A_2)
+  //   t = 0: delta = 1 + 0.99 * 2 - 1 = 1.98;  A_0 = 1.98 + 0.99 * 0.9 * 4.95 = 6.39045
+  //   R = [7.39045, 6.95, 4.46]
+  const auto g = RunGae(3, 1, 0.99, 0.9, {1, 2, 0.5}, {1, 2, 3}, {2, 5, 4}, {0, 0, 0}, {0, 1, 0});
+  ExpectNear(g.advantages, {6.39045, 4.95, 1.46});
+  ExpectNear(g.returns, {7.39045, 6.95, 4.46});
+}
+
+TEST(Gae, TerminatedEpisodeDoesNotBootstrap) {
+  // As above, but terminated at t = 1: V(s'_1) = 5 drops out.
+  //   t = 1: delta = 2 + 0 - 2 = 0; A_1 = 0.   t = 0: A_0 = 1.98 + 0.99 * 0.9 * 0 = 1.98
+  //   R = [2.98, 2, 4.46]
+  const auto g = RunGae(3, 1, 0.99, 0.9, {1, 2, 0.5}, {1, 2, 3}, {2, 5, 4}, {0, 1, 0}, {0, 0, 0});
+  ExpectNear(g.advantages, {1.98, 0.0, 1.46});
+  ExpectNear(g.returns, {2.98, 2.0, 4.46});
+}
+
+TEST(Gae, EnvInstancesAreInterleavedAndIndependent) {
+  // gamma 0.99, lambda 1, two env instances, entry (t, e) at t * 2 + e. Both: r = [1, 1],
+  // V = [0, 0], bootstrap V(s'_1) = 10 at the end of the rollout.
+  //   env 0, no episode end:   A_1 = 1 + 9.9 = 10.9;  A_0 = 1 + 0.99 * 10.9 = 11.791
+  //   env 1, truncated at t = 0 with V(final) = 7:  A_1 = 10.9;  A_0 = 1 + 0.99 * 7 = 7.93
+  const auto g = RunGae(2, 2, 0.99, 1.0, {1, 1, 1, 1}, {0, 0, 0, 0}, {0, 7, 10, 10}, {0, 0, 0, 0},
+                        {0, 1, 0, 0});
+  ExpectNear(g.advantages, {11.791, 7.93, 10.9, 10.9});
+  ExpectNear(g.returns, {11.791, 7.93, 10.9, 10.9});
+}
+
+// ---- the pieces: init, backends, Adam ----------------------------------------------------------
+
+using agents::ppo::Activation;
+using agents::ppo::NetLayout;
+
+TEST(Net, LayerInitIsOrthogonalWithCleanRlGains) {
+  const NetLayout layout = agents::ppo::MakeNetLayout(4, 2, true, {64, 64}, Activation::kTanh);
+  agents::ppo::TorchNet net(layout);
+  Rng rng(3);
+  agents::ppo::InitializeNet(layout, 0.0, rng, net.params());
+  auto check = [&](const agents::ppo::Linear& l, double gain) {
+    const Eigen::Map<const agents::ppo::RowMatrixXf> w(net.params() + l.weight, l.out, l.in);
+    // Orthonormal rows (out <= in) or columns (out > in), times the gain.
+    const Eigen::MatrixXd g = l.out <= l.in ? Eigen::MatrixXd((w * w.transpose()).cast<double>())
+                                            : Eigen::MatrixXd((w.transpose() * w).cast<double>());
+    const auto k = g.rows();
+    EXPECT_LT((g - gain * gain * Eigen::MatrixXd::Identity(k, k)).cwiseAbs().maxCoeff(), 1e-5);
+    EXPECT_EQ(Eigen::Map<const Eigen::VectorXf>(net.params() + l.bias, l.out).cwiseAbs().sum(), 0);
+  };
+  check(layout.actor.layers[0], std::sqrt(2.0));
+  check(layout.actor.layers[1], std::sqrt(2.0));
+  check(layout.actor.layers[2], 0.01);
+  check(layout.critic.layers[2], 1.0);
+}
+
+/// A random minibatch for `layout`, with old log-probabilities spread around the current ones
+/// so that some ratios fall outside the clip range.
+agents::ppo::Minibatch RandomMinibatch(const NetLayout& layout, agents::ppo::TorchNet& net, int m,
+                                       Rng& rng) {
+  agents::ppo::Minibatch mb;
+  const int features = layout.actor.inputs(), outputs = layout.actor.outputs();
+  mb.obs.resize(features, m);
+  for (int i = 0; i < mb.obs.size(); ++i) mb.obs.data()[i] = float(rng.Normal());
+  mb.actions.resize(layout.discrete ? 1 : outputs, m);
+  for (int i = 0; i < mb.actions.size(); ++i) {
+    mb.actions.data()[i] =
+        layout.discrete ? float(rng.UniformInt(std::uint64_t(outputs))) : float(rng.Normal());
+  }
+  // The current policy's log-probabilities, moved by up to +-0.4.
+  Eigen::MatrixXf out;
+  net.Forward(mb.obs, &out, nullptr);
+  mb.logprobs.resize(m);
+  for (int j = 0; j < m; ++j) {
+    double logp = 0;
+    if (layout.discrete) {
+      const Eigen::VectorXd z = out.col(j).cast<double>();
+      const double lse = std::log((z.array() - z.maxCoeff()).exp().sum()) + z.maxCoeff();
+      logp = z[Eigen::Index(mb.actions(0, j))] - lse;
+    } else {
+      for (int d = 0; d < outputs; ++d) {
+        const double s = net.params()[layout.log_std + d];
+        const double zd = (mb.actions(d, j) - out(d, j)) / std::exp(s);
+        logp += -0.5 * zd * zd - s - 0.5 * std::log(2 * M_PI);
+      }
+    }
+    mb.logprobs[j] = float(logp + rng.Uniform(-0.4, 0.4));
+  }
+  mb.advantages.resize(m);
+  mb.returns.resize(m);
+  mb.values.resize(m);
+  for (int j = 0; j < m; ++j) {
+    mb.advantages[j] = float(rng.Normal(0.5, 2.0));
+    mb.returns[j] = float(rng.Normal(0.0, 1.0));
+    mb.values[j] = float(mb.returns[j] + rng.Normal(0.0, 0.5));
+  }
+  return mb;
+}
+
+struct BackendCase {
+  bool discrete;
+  Activation activation;
+  bool clip_vloss;
+  bool norm_adv;
+};
+
+class Backends : public ::testing::TestWithParam<BackendCase> {};
+
+TEST_P(Backends, EigenAndTorchGiveTheSameLossAndGradient) {
+  const BackendCase c = GetParam();
+  const NetLayout layout = agents::ppo::MakeNetLayout(5, 3, c.discrete, {64, 32}, c.activation);
+  agents::ppo::TorchNet net(layout);
+  Rng rng(11);
+  agents::ppo::InitializeNet(layout, -0.3, rng, net.params());
+  // Move away from the near-zero policy head of layer_init, so every term matters.
+  for (std::int64_t i = 0; i < layout.size; ++i) net.params()[i] += float(rng.Normal(0, 0.05));
+  const auto mb = RandomMinibatch(layout, net, 128, rng);
+  agents::ppo::LossConfig config;
+  config.clip_vloss = c.clip_vloss;
+  config.norm_adv = c.norm_adv;
+  config.ent_coef = 0.05;
+
+  const auto from_torch = net.Gradient(mb, config);
+  const Eigen::VectorXf torch_grad = Eigen::Map<const Eigen::VectorXf>(net.grads(), layout.size);
+  agents::ppo::EigenGradient eigen;
+  Eigen::VectorXf eigen_grad(layout.size);
+  const auto from_eigen = eigen.Compute(layout, net.params(), mb, config, eigen_grad.data());
+
+  EXPECT_GT(from_torch.clipfrac, 0.05);  // the clipped branches are exercised
+  EXPECT_NEAR(from_eigen.policy_loss, from_torch.policy_loss, 1e-6);
+  EXPECT_NEAR(from_eigen.value_loss, from_torch.value_loss, 1e-6);
+  EXPECT_NEAR(from_eigen.entropy, from_torch.entropy, 1e-6);
+  EXPECT_NEAR(from_eigen.approx_kl, from_torch.approx_kl, 1e-6);
+  EXPECT_NEAR(from_eigen.clipfrac, from_torch.clipfrac, 1e-9);
+  const double scale = torch_grad.cwiseAbs().maxCoeff();
+  EXPECT_GT(scale, 1e-3);
+  EXPECT_LT((eigen_grad - torch_grad).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, scale))
+      << "max |grad| " << scale;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCases, Backends,
+                         ::testing::Values(BackendCase{true, Activation::kTanh, true, true},
+                                           BackendCase{true, Activation::kRelu, false, true},
+                                           BackendCase{false, Activation::kTanh, true, true},
+                                           BackendCase{false, Activation::kRelu, false, false}),
+                         [](const auto& info) {
+                           return std::string(info.param.discrete ? "Categorical" : "Gaussian") +
+                                  (info.param.activation == Activation::kTanh ? "Tanh" : "Relu") +
+                                  (info.param.clip_vloss ? "ClipVloss" : "") +
+                                  (info.param.norm_adv ? "NormAdv" : "");
+                         });
+
+TEST(Adam, MatchesTorchAdamAndClipGradNorm) {
+  const int n = 1000;
+  Rng rng(5);
+  torch::Tensor p = torch::empty({n});
+  for (int i = 0; i < n; ++i) p[i] = float(rng.Normal());
+  Eigen::VectorXf mine = Eigen::Map<const Eigen::VectorXf>(p.data_ptr<float>(), n);
+  p.set_requires_grad(true);
+  torch::optim::Adam torch_adam({p}, torch::optim::AdamOptions(1e-2).eps(1e-5));
+  agents::ppo::Adam adam;
+  adam.Reset(n);
+  for (int step = 0; step < 5; ++step) {
+    const double lr = 1e-2 * (1.0 - 0.15 * step);  // annealed, as the agent does
+    static_cast<torch::optim::AdamOptions&>(torch_adam.param_groups()[0].options()).lr(lr);
+    Eigen::VectorXf g(n);
+    for (int i = 0; i < n; ++i) g[i] = float(rng.Normal(0, 0.3));
+    p.mutable_grad() = torch::from_blob(g.data(), {n}).clone();
+    const double torch_norm = torch::nn::utils::clip_grad_norm_({p}, 0.5);
+    const double my_norm = agents::ppo::ClipGradNorm(g.data(), n, 0.5);
+    EXPECT_NEAR(my_norm, torch_norm, 1e-4);
+    torch_adam.step();
+    adam.Step(mine.data(), g.data(), lr);
+  }
+  const Eigen::Map<const Eigen::VectorXf> theirs(p.data_ptr<float>(), n);
+  EXPECT_LT((mine - theirs).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// ---- the agent, through the plugin -------------------------------------------------------------
+
+const double kInf = std::numeric_limits<double>::infinity();
+
+std::string Slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+class PpoAgent : public ::testing::Test {
+ protected:
+  void SetUp() override { registry_.AddFile(SPOTTER_PLUGIN_FILE); }
+  PluginPtr<Agent> Make(const Space& action_space, std::uint64_t seed, Settings settings = {},
+                        int threads = 1) {
+    auto agent = registry_.Create<PluginKind::kAgent>("ppo", settings);
+    agent->Initialize({Box(Eigen::VectorXd::Constant(3, -kInf), Eigen::VectorXd::Constant(3, kInf)),
+                       action_space, seed, 2000, threads});
+    return agent;
+  }
+  static fs::path TempDir(const std::string& name) {
+    const auto dir = fs::path(::testing::TempDir()) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+  }
+  Registry registry_;
+};
+
+const Settings kSmall = {{"num_envs", "2"},    {"num_steps", "8"},      {"num_minibatches", "2"},
+                         {"norm_obs", "true"}, {"norm_reward", "true"}, {"update_epochs", "3"}};
+
+/// A synthetic env loop: observations, rewards and episode ends drawn from Rng(seed + step), so
+/// two agents fed from the same step on see the same inputs. Records every action and metric.
+struct Loop {
+  explicit Loop(std::uint64_t s) : seed(s) {}
+  std::uint64_t seed;
+  int step = 0;
+  std::vector<double> record;
+  Eigen::MatrixXd obs;
+
+  void Run(Agent& agent, int steps) {
+    const int envs = agent.num_envs();
+    Eigen::MatrixXd actions, next;
+    for (int k = 0; k < steps; ++k, ++step) {
+      Rng rng(seed + std::uint64_t(step));
+      if (obs.size() == 0) obs = Eigen::MatrixXd::Constant(3, envs, 0.5);
+      agent.Act(obs, false, actions);
+      record.insert(record.end(), actions.data(), actions.data() + actions.size());
+      next.resize(3, envs);
+      for (int i = 0; i < next.size(); ++i) next.data()[i] = rng.Normal(0, 2);
+      Eigen::VectorXd rewards(envs);
+      std::vector<bool> terminated(envs), truncated(envs);
+      for (int e = 0; e < envs; ++e) {
+        rewards[e] = rng.Normal(1, 3) + actions(0, e);
+        terminated[e] = rng.Uniform01() < 0.1;
+        truncated[e] = rng.Uniform01() < 0.1;
+      }
+      if (agent.Observe({obs, actions, rewards, next, terminated, truncated})) {
+        for (const auto& m : agent.Update()) record.push_back(m.value);
+      }
+      Eigen::MatrixXd eval;
+      agent.Act(next.leftCols(1), true, eval);  // evaluation calls in between change nothing
+      record.insert(record.end(), eval.data(), eval.data() + eval.size());
+      obs = next;
+    }
+  }
+};
+
+TEST_F(PpoAgent, ActionsStayInsideDiscreteAndBoxSpaces) {
+  const Space discrete = Discrete(3, -1);
+  const Space box = Box(Eigen::Vector2d(-2, 0), Eigen::Vector2d(2, 0.5), Dtype::kFloat32);
+  const Space half_open = Box(Eigen::Vector2d(-kInf, 0), Eigen::Vector2d(1, kInf));
+  for (const Space& space : {discrete, box, half_open}) {
+    // A wide initial std drives most Gaussian samples outside the bounds.
+    auto agent = Make(space, 1, {{"init_log_std", "1.5"}});
+    Rng rng(2);
+    Eigen::MatrixXd actions;
+    for (int t = 0; t < 100; ++t) {
+      for (int cols : {4, 1, 7}) {
+        const bool deterministic = cols != 4;
+        Eigen::MatrixXd obs(3, cols);
+        for (int i = 0; i < obs.size(); ++i) obs.data()[i] = rng.Normal(0, 5);
+        agent->Act(obs, deterministic, actions);
+        ASSERT_EQ(actions.cols(), cols);
+        for (Eigen::Index i = 0; i < cols; ++i)
+          ASSERT_TRUE(Contains(space, actions.col(i))) << Describe(space) << " " << actions.col(i);
+      }
+    }
+  }
+}
+
+TEST_F(PpoAgent, SaveThenLoadContinuesBitIdentically) {
+  const Space discrete = Discrete(3);
+  const Space box = Box(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
+  for (const Space& space : {discrete, box}) {
+    for (const char* backend : {"eigen", "torch"}) {
+      Settings settings = kSmall;
+      settings.emplace_back("backend", backend);
+      auto a = Make(space, 7, settings);
+      Loop loop(100);
+      loop.Run(*a, 8 + 3);  // one update, then 3 steps into the next rollout
+      const auto dir = TempDir("ppo_ckpt");
+      a->Save(dir);
+      Loop original = loop, resumed = loop;
+      original.record.clear();
+      resumed.record.clear();
+      original.Run(*a, 14);  // two more updates
+      auto b = Make(space, 999, settings);
+      b->Load(dir);
+      // The file is a function of the state: saving what was loaded gives the same bytes.
+      const auto again = TempDir("ppo_ckpt_again");
+      b->Save(again);
+      EXPECT_EQ(Slurp(again / "ppo_state.bin"), Slurp(dir / "ppo_state.bin"));
+      resumed.Run(*b, 14);
+      EXPECT_EQ(original.record, resumed.record) << Describe(space) << " " << backend;
+      EXPECT_GT(original.record.size(), 14u * 2 * 2);
+    }
+  }
+}
+
+TEST_F(PpoAgent, SameSeedSameUpdatesOtherSeedOtherActions) {
+  Loop l1(5), l2(5), l3(5);
+  auto a = Make(Discrete(2), 3, kSmall), b = Make(Discrete(2), 3, kSmall),
+       c = Make(Discrete(2), 4, kSmall);
+  l1.Run(*a, 30);
+  l2.Run(*b, 30);
+  l3.Run(*c, 30);
+  EXPECT_EQ(l1.record, l2.record);
+  EXPECT_NE(l1.record, l3.record);
+}
+
+TEST_F(PpoAgent, TwoThreadsGiveTheSameNumbers) {
+  for (const Space& space :
+       {Space(Discrete(3)), Space(Box(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1)))}) {
+    Loop serial(6), parallel(6);
+    auto a = Make(space, 2, kSmall, 1), b = Make(space, 2, kSmall, 2);
+    serial.Run(*a, 30);
+    parallel.Run(*b, 30);
+    EXPECT_EQ(serial.record, parallel.record) << Describe(space);
+  }
+}
+
+TEST_F(PpoAgent, BothBackendsMakeTheSameUpdate) {
+  for (const Space& space :
+       {Space(Discrete(3)), Space(Box(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1)))}) {
+    std::vector<std::vector<Metric>> metrics;
+    for (const char* backend : {"eigen", "torch"}) {
+      Settings settings = kSmall;
+      settings.emplace_back("backend", backend);
+      auto agent = Make(space, 8, settings);
+      // One rollout, then the update's metrics.
+      Loop loop(40);
+      loop.Run(*agent, 7);
+      Eigen::MatrixXd obs = Eigen::MatrixXd::Ones(3, 2), actions;
+      agent->Act(obs, false, actions);
+      const std::vector<bool> no(2, false);
+      ASSERT_TRUE(agent->Observe({obs, actions, Eigen::VectorXd::Ones(2), obs, no, no}));
+      metrics.push_back(agent->Update());
+    }
+    ASSERT_EQ(metrics[0].size(), metrics[1].size());
+    for (std::size_t i = 0; i < metrics[0].size(); ++i) {
+      EXPECT_EQ(metrics[0][i].name, metrics[1][i].name);
+      EXPECT_NEAR(metrics[0][i].value, metrics[1][i].value,
+                  1e-5 * std::max(1.0, std::abs(metrics[1][i].value)))
+          << metrics[0][i].name << " " << Describe(space);
+    }
+  }
+}
+
+TEST_F(PpoAgent, MinibatchesThatDoNotDivideTheBatchAreRejected) {
+  try {
+    registry_.Create<PluginKind::kAgent>("ppo", {{"num_minibatches", "3"}});
+    FAIL() << "expected a ParamError";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("agent 'ppo': 'num_steps * num_envs' must be divisible by "
+                                         "'num_minibatches' (got 128 * 4 and 3)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(PpoAgent, BadHiddenSizesAreRejectedWithTheText) {
+  for (const char* text : {"", "64,,64", "64,", "abc", "0", "64,-1", "5000", "6 4"}) {
+    try {
+      registry_.Create<PluginKind::kAgent>("ppo", {{"hidden_sizes", text}});
+      ADD_FAILURE() << "accepted \"" << text << "\"";
+    } catch (const ParamError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("agent 'ppo': 'hidden_sizes' must be a comma-separated list"),
+                std::string::npos)
+          << msg;
+      EXPECT_NE(msg.find("(got \"" + std::string(text) + "\")"), std::string::npos) << msg;
+    }
+  }
+  EXPECT_NO_THROW(registry_.Create<PluginKind::kAgent>("ppo", {{"hidden_sizes", "32"}}));
+  EXPECT_NO_THROW(registry_.Create<PluginKind::kAgent>("ppo", {{"hidden_sizes", "128, 64 ,32"}}));
+}
+
+TEST_F(PpoAgent, ContractViolationsAreErrors) {
+  auto fresh = registry_.Create<PluginKind::kAgent>("ppo");
+  Eigen::MatrixXd actions, obs = Eigen::MatrixXd::Zero(3, 4);
+  EXPECT_THROW(fresh->Act(obs, false, actions), ContractError);
+  EXPECT_THROW(fresh->Initialize({Discrete(3), Discrete(2), 1, 0, 1}), CompatibilityError);
+
+  auto agent = Make(Discrete(2), 1);
+  EXPECT_THROW(agent->Act(Eigen::MatrixXd::Zero(3, 2), false, actions), ContractError);
+  EXPECT_THROW(agent->Act(Eigen::MatrixXd::Zero(5, 4), true, actions), ContractError);
+  const Eigen::VectorXd rewards = Eigen::VectorXd::Zero(4);
+  const std::vector<bool> no(4, false);
+  EXPECT_THROW(agent->Observe({obs, obs.topRows(1), rewards, obs, no, no}), ContractError);
+  agent->Act(obs, false, actions);
+  const Eigen::MatrixXd other = Eigen::MatrixXd::Constant(1, 4, 1) - actions;
+  EXPECT_THROW(agent->Observe({obs, other, rewards, obs, no, no}), ContractError);
+  EXPECT_FALSE(agent->Observe({obs, actions, rewards, obs, no, no}));
+  EXPECT_TRUE(agent->Update().empty());  // nothing to learn from yet
+}
+
+TEST_F(PpoAgent, LoadOfAMissingOrDamagedStateNamesTheFile) {
+  auto agent = Make(Discrete(2), 1);
+  const auto dir = TempDir("ppo_load");
+  auto expect_error = [&](const std::string& what) {
+    try {
+      agent->Load(dir);
+      ADD_FAILURE() << "loaded " << what;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find((dir / "ppo_state.bin").string()), std::string::npos)
+          << e.what();
+    }
+  };
+  expect_error("an empty folder");
+  agent->Save(dir);
+  const std::string bytes = Slurp(dir / "ppo_state.bin");
+  auto write = [&](const std::string& content) {
+    std::ofstream(dir / "ppo_state.bin", std::ios::binary) << content;
+  };
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x10;
+  write(flipped);
+  expect_error("a flipped byte");
+  write(bytes.substr(0, bytes.size() - 9));
+  expect_error("a truncated file");
+  auto wider = Make(Discrete(2), 1, {{"hidden_sizes", "32,32"}});
+  write(bytes);
+  EXPECT_THROW(wider->Load(dir), Error);
+  EXPECT_NO_THROW(agent->Load(dir));
+}
+
+TEST_F(PpoAgent, LearnsCartPole) {
+  // The real env, a hand-written loop following the agent contract: auto-reset on done, the
+  // final observation as next_observations. Random play lasts about 22 steps.
+  Registry all;
+  all.AddDefaultLocations();
+  const Settings settings = {{"num_envs", "8"}, {"num_steps", "64"}, {"learning_rate", "0.003"}};
+  auto agent = all.Create<PluginKind::kAgent>("ppo", settings);
+  const int envs = agent->num_envs();
+  std::vector<PluginPtr<Env>> env;
+  for (int e = 0; e < envs; ++e) env.push_back(all.Create<PluginKind::kEnv>("cartpole"));
+  const long total = 40000;
+  agent->Initialize({env[0]->observation_space(), env[0]->action_space(), 1, total, 1});
+  Eigen::MatrixXd obs(4, envs), next(4, envs), actions;
+  Eigen::VectorXd o, rewards(envs);
+  std::vector<bool> terminated(envs), truncated(envs);
+  for (int e = 0; e < envs; ++e) {
+    env[e]->Reset(DeriveSeed(1, e), o);
+    obs.col(e) = o;
+  }
+  StepResult result;
+  std::vector<int> length(envs, 0), finished;
+  for (long step = 0; step < total; step += envs) {
+    agent->Act(obs, false, actions);
+    for (int e = 0; e < envs; ++e) {
+      env[e]->Step(actions.col(e), result);
+      next.col(e) = result.observation;
+      rewards[e] = result.reward;
+      terminated[e] = result.terminated;
+      truncated[e] = result.truncated;
+      ++length[e];
+    }
+    if (agent->Observe({obs, actions, rewards, next, terminated, truncated})) agent->Update();
+    for (int e = 0; e < envs; ++e) {
+      obs.col(e) = next.col(e);
+      if (terminated[e] || truncated[e]) {
+        finished.push_back(length[e]);
+        length[e] = 0;
+        env[e]->Reset(std::nullopt, o);
+        obs.col(e) = o;
+      }
+    }
+  }
+  // The last 20 training episodes.
+  ASSERT_GE(finished.size(), 20u);
+  double mean = 0;
+  for (std::size_t i = finished.size() - 20; i < finished.size(); ++i) mean += finished[i] / 20.0;
+  EXPECT_GT(mean, 100.0) << "random play lasts about 22 steps";
+}
+
+}  // namespace
+}  // namespace spotter
