@@ -56,6 +56,7 @@ add_test(NAME style.clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/chec
 add_executable(train_tests integration/train_test.cc)
 target_link_libraries(train_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json)
-target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
+target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>"
+                           SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(train_tests spotter)
 gtest_discover_tests(train_tests TEST_PREFIX "train." DISCOVERY_MODE PRE_TEST)

@@ -31,7 +31,7 @@ struct RunRow {
   std::string path, setting;
   std::uint64_t seed = 0;
   std::optional<double> steps_to_threshold;
-  double final_eval = 0, threshold = 0, early_contacts = 0;
+  double final_eval = 0, threshold = 0, early_contacts = 0, wall = 0, rate = 0;
   bool has_boundary = false;
 };
 
@@ -106,6 +106,8 @@ int RunCompare(const std::vector<std::string>& args) {
     r.final_eval =
         summary["final_eval_return"].is_null() ? NAN : summary["final_eval_return"].get<double>();
     r.threshold = summary["threshold"];
+    r.wall = summary["wall_seconds"];
+    r.rate = summary["steps_per_second"];
     r.early_contacts = EarlyContacts(fs::path(run) / "episodes.csv");
     rows.push_back(r);
   }
@@ -114,12 +116,15 @@ int RunCompare(const std::vector<std::string>& args) {
   for (const auto& r : rows) width = std::max(width, r.setting.size());
   std::cout << std::left << std::setw(static_cast<int>(width) + 2) << "setting" << std::setw(6)
             << "seed" << std::setw(18) << "steps to thresh." << std::setw(12) << "final eval"
+            << std::setw(10) << "wall s" << std::setw(14) << "env steps/s"
             << "contacts/episode, first 10%\n";
   for (const auto& r : rows) {
     std::cout << std::left << std::setw(static_cast<int>(width) + 2) << r.setting << std::setw(6)
               << r.seed << std::setw(18)
               << (r.steps_to_threshold ? FormatDouble(*r.steps_to_threshold) : "not reached")
-              << std::setw(12) << FormatDouble(std::round(r.final_eval * 10) / 10)
+              << std::setw(12) << FormatDouble(std::round(r.final_eval * 10) / 10) << std::setw(10)
+              << FormatDouble(std::round(r.wall * 100) / 100) << std::setw(14)
+              << FormatDouble(std::round(r.rate))
               << FormatDouble(std::round(r.early_contacts * 100) / 100) << '\n';
   }
 
@@ -136,16 +141,20 @@ int RunCompare(const std::vector<std::string>& args) {
   std::cout << "\nmedian steps to the threshold (" << FormatDouble(rows[0].threshold)
             << ") over seeds:\n";
   for (const auto& [setting, group] : groups) {
-    std::vector<double> v;
+    std::vector<double> v, walls, rates;
     int reached = 0;
     for (const auto* r : group) {
       v.push_back(r->steps_to_threshold.value_or(INFINITY));
       reached += r->steps_to_threshold ? 1 : 0;
+      walls.push_back(r->wall);
+      rates.push_back(r->rate);
     }
     const double m = Median(v);
     std::cout << "  " << std::left << std::setw(static_cast<int>(width) + 2) << setting
               << (std::isfinite(m) ? FormatDouble(m) : std::string("not reached")) << "  ("
-              << reached << "/" << group.size() << " seeds reached it)";
+              << reached << "/" << group.size() << " seeds reached it; median wall "
+              << FormatDouble(std::round(Median(walls) * 100) / 100) << " s, "
+              << FormatDouble(std::round(Median(rates))) << " env steps/s)";
     if (baseline && std::isfinite(m) && setting != "no boundary") {
       std::cout << "  ratio to no boundary " << FormatDouble(std::round(m / *baseline * 100) / 100);
     }

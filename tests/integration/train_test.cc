@@ -272,7 +272,25 @@ INSTANTIATE_TEST_SUITE_P(
                  "--steps = 'lots' is not a whole number"},
         BadTrain{"", "env: [cartpole\n", "bad.yaml': line 2: end of sequence flow not found"},
         BadTrain{"--env cartpole --agent random --steps 10 --eval-episodes 0", "",
-                 "--eval-episodes 0 must be positive"}));
+                 "--eval-episodes 0 must be positive"},
+        BadTrain{"--env cartpole --agent ppo --steps 10 --set agent.num_minibatches=3", "",
+                 "agent 'ppo': 'num_steps * num_envs' must be divisible by 'num_minibatches' "
+                 "(got 128 * 4 and 3)"},
+        BadTrain{"--env cartpole --agent ppo --steps 10 --set agent.clip_coef=fast", "",
+                 "agent 'ppo': parameter 'clip_coef' = 'fast' is not a number"},
+        BadTrain{"--env cartpole --agent ppo --steps 10 --set agent.activation=sigmoid", "",
+                 "parameter 'activation' = 'sigmoid' is not allowed; choices: tanh, relu"}));
+
+TEST(Train, TheShippedConfigsRun) {
+  for (const char* config : {"configs/ppo/cartpole.yaml", "configs/paper/cartpole.yaml"}) {
+    const auto out = RunDir("shipped");
+    const auto o =
+        Spotter(std::string("train --config '") + SPOTTER_SOURCE_DIR + "/" + config +
+                "' --steps 2048 --eval-every 1024 --eval-episodes 2 --out '" + out.string() + "'");
+    EXPECT_EQ(o.code, 0) << config << ": " << o.err;
+    EXPECT_TRUE(fs::exists(out / "summary.json")) << config;
+  }
+}
 
 TEST(Train, AnExistingRunIsNeverOverwritten) {
   const auto out = RunDir("twice");
