@@ -18,6 +18,8 @@ option(SPOTTER_BUILD_BENCH "Build the benchmarks" ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(SPOTTER_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/spotter/plugins)
+# Installed binaries find libspotter_core next to them (bin/../lib) whatever the prefix.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 CONFIG REQUIRED COMPONENTS program_options)
@@ -51,6 +53,16 @@ add_subdirectory(apps/spotter)
 if(SPOTTER_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# The installed SDK: headers, libspotter_core, the CLI, the built-in plugins and a CMake package.
+include(CMakePackageConfigHelpers)
+install(EXPORT SpotterTargets NAMESPACE Spotter:: DESTINATION lib/cmake/Spotter)
+configure_package_config_file(cmake/SpotterConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/SpotterConfig.cmake INSTALL_DESTINATION lib/cmake/Spotter)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/SpotterConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/SpotterConfig.cmake ${CMAKE_BINARY_DIR}/SpotterConfigVersion.cmake
+  cmake/SpotterAddPlugin.cmake DESTINATION lib/cmake/Spotter)
 if(SPOTTER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

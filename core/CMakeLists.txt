@@ -15,3 +15,10 @@ target_include_directories(spotter_core PUBLIC
 target_link_libraries(spotter_core
   PUBLIC Eigen3::Eigen spotter_boost_dll
   PRIVATE spotter_warnings nlohmann_json::nlohmann_json)
+
+set_target_properties(spotter_core PROPERTIES EXPORT_NAME core)
+set_target_properties(spotter_boost_dll PROPERTIES EXPORT_NAME boost_dll)
+install(TARGETS spotter_core spotter_boost_dll EXPORT SpotterTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin
+        INCLUDES DESTINATION include)
+install(DIRECTORY include/spotter DESTINATION include)

@@ -60,3 +60,9 @@ target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotte
                            SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(train_tests spotter)
 gtest_discover_tests(train_tests TEST_PREFIX "train." DISCOVERY_MODE PRE_TEST)
+
+# The installed SDK and an out-of-tree plugin built against it.
+add_test(NAME sdk.out-of-tree
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(sdk.out-of-tree PROPERTIES TIMEOUT 600)

@@ -586,25 +586,37 @@ PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
     rig.contact = *c;
     return rig;
   }
+  // Move one generalized entry at a time outward: the signal's own coordinate first, then
+  // every velocity and position, until the boundary reports a contact.
   GeneralizedState* gs = rig.env->generalized_state();
-  const int coord = rig.env->signals()[rig.boundary->signal()].coordinate;
-  if (gs == nullptr || coord < 0) {
-    throw Skipped("cannot force a contact: signal '" + p.signal +
-                  "' has no generalized coordinate");
+  if (gs == nullptr) {
+    throw Skipped("cannot force a contact: the env has no generalized state to move");
   }
   Eigen::VectorXd qpos, qvel;
   gs->GetState(qpos, qvel);
-  const double start = qpos[coord];
-  for (int k = 1; k <= 4000; ++k) {
-    qpos[coord] = start + side * 0.0025 * k;
-    gs->SetState(qpos, qvel);
-    if (auto c = rig.boundary->Check(*rig.env)) {
-      rig.contact = *c;
-      return rig;
-    }
+  std::vector<std::pair<bool, Eigen::Index>> candidates;  // (is velocity, index)
+  const int coord = rig.env->signals()[rig.boundary->signal()].coordinate;
+  if (coord >= 0) candidates.push_back({false, coord});
+  for (Eigen::Index i = 0; i < qvel.size(); ++i) candidates.push_back({true, i});
+  for (Eigen::Index i = 0; i < qpos.size(); ++i) {
+    if (i != coord) candidates.push_back({false, i});
   }
-  throw Skipped("no contact within 10 units of the signal on the " +
-                std::string(side > 0 ? "upper" : "lower") + " side");
+  for (const auto& [velocity, index] : candidates) {
+    Eigen::VectorXd p = qpos, v = qvel;
+    double& entry = velocity ? v[index] : p[index];
+    const double start = entry;
+    for (int k = 1; k <= 4000; ++k) {
+      entry = start + side * 0.0025 * k;
+      gs->SetState(p, v);
+      if (auto c = rig.boundary->Check(*rig.env)) {
+        rig.contact = *c;
+        return rig;
+      }
+    }
+    gs->SetState(qpos, qvel);
+  }
+  throw Skipped("no contact within 10 units of any generalized coordinate or velocity, moved " +
+                std::string(side > 0 ? "up" : "down"));
 }
 
 void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
