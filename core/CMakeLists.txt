@@ -1,4 +1,5 @@
 add_library(spotter_core SHARED
+  src/band_boundary.cc
   src/conformance.cc
   src/guard.cc
   src/interfaces.cc

@@ -865,9 +865,12 @@ std::vector<PairCheck> PairChecks() {
            PairDeclaredEffectsHold}};
 }
 
-Result Run(const PairCheck& check, const Registry& registry, const Pairing& pairing) {
+namespace {
+/// Runs `body`; Skipped is a skip, any other exception a failure with its message.
+template <class Body>
+Result Guarded(Body&& body) {
   try {
-    check.run(registry, pairing);
+    body();
     return {Status::kPass, ""};
   } catch (const Skipped& e) {
     return {Status::kSkip, e.what()};
@@ -877,18 +880,14 @@ Result Run(const PairCheck& check, const Registry& registry, const Pairing& pair
     return {Status::kFail, "unknown exception"};
   }
 }
+}  // namespace
+
+Result Run(const PairCheck& check, const Registry& registry, const Pairing& pairing) {
+  return Guarded([&] { check.run(registry, pairing); });
+}
 
 Result Run(const Check& check, const Registry& registry, const PluginEntry& entry) {
-  try {
-    check.run(registry, entry);
-    return {Status::kPass, ""};
-  } catch (const Skipped& e) {
-    return {Status::kSkip, e.what()};
-  } catch (const std::exception& e) {
-    return {Status::kFail, e.what()};
-  } catch (...) {
-    return {Status::kFail, "unknown exception"};
-  }
+  return Guarded([&] { check.run(registry, entry); });
 }
 
 }  // namespace spotter::conformance

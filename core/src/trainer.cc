@@ -115,6 +115,43 @@ std::string Clock(double seconds) {
   return out.str();
 }
 
+/// Mean and standard deviation (population) of the task return, and the mean length, of
+/// `episodes` deterministic episodes of `agent` on `env`, episode e reset with seed
+/// DeriveSeed(eval_seed, e): every evaluation of a run sees the same starts.
+struct EvalStats {
+  double mean = 0, stddev = 0, mean_length = 0;
+};
+EvalStats EvaluateEpisodes(Env& env, Agent& agent, std::uint64_t eval_seed, int episodes) {
+  std::vector<double> returns;
+  double length_sum = 0;
+  Eigen::MatrixXd obs(FlatSize(env.observation_space()), 1), action;
+  Eigen::VectorXd first, act;
+  StepResult result;
+  for (int e = 0; e < episodes; ++e) {
+    env.Reset(DeriveSeed(eval_seed, e), first);
+    obs.col(0) = first;
+    double ret = 0;
+    for (bool done = false; !done;) {
+      agent.Act(obs, true, action);
+      act = action.col(0);
+      env.Step(act, result);
+      ret += result.reward;
+      length_sum += 1;
+      done = result.terminated || result.truncated;
+      obs.col(0) = result.observation;
+    }
+    returns.push_back(ret);
+  }
+  EvalStats stats;
+  for (double r : returns) stats.mean += r;
+  stats.mean /= episodes;
+  double var = 0;
+  for (double r : returns) var += (r - stats.mean) * (r - stats.mean);
+  stats.stddev = std::sqrt(var / episodes);
+  stats.mean_length = length_sum / episodes;
+  return stats;
+}
+
 /// Per env instance: the running episode's numbers.
 struct Running {
   double task_return = 0.0;
@@ -247,37 +284,15 @@ void Trainer::Impl::WriteConfig() const {
 
 void Trainer::Impl::Evaluate() {
   // Deterministic episodes without boundary, with the same seeds at every evaluation.
-  std::vector<double> returns;
-  double length_sum = 0;
-  Eigen::MatrixXd eval_obs(FlatSize(eval_env->observation_space()), 1), action;
-  Eigen::VectorXd first, act;
-  StepResult result;
-  for (int e = 0; e < config.eval_episodes; ++e) {
-    eval_env->Reset(DeriveSeed(DeriveSeed(config.seed, kEvalStream), e), first);
-    eval_obs.col(0) = first;
-    double ret = 0;
-    for (bool done = false; !done;) {
-      agent->Act(eval_obs, true, action);
-      act = action.col(0);
-      eval_env->Step(act, result);
-      ret += result.reward;
-      length_sum += 1;
-      done = result.terminated || result.truncated;
-      eval_obs.col(0) = result.observation;
-    }
-    returns.push_back(ret);
-  }
-  double mean = 0, var = 0;
-  for (double r : returns) mean += r;
-  mean /= returns.size();
-  for (double r : returns) var += (r - mean) * (r - mean);
-  const double stddev = std::sqrt(var / returns.size());
+  const EvalStats stats = EvaluateEpisodes(*eval_env, *agent, DeriveSeed(config.seed, kEvalStream),
+                                           config.eval_episodes);
+  const double mean = stats.mean;
   std::string row = std::to_string(step) + ",";
   AppendDouble(row, mean);
   row += ',';
-  AppendDouble(row, stddev);
-  row += ',' + std::to_string(returns.size()) + ',';
-  AppendDouble(row, length_sum / returns.size());
+  AppendDouble(row, stats.stddev);
+  row += ',' + std::to_string(config.eval_episodes) + ',';
+  AppendDouble(row, stats.mean_length);
   eval_rows.push_back(row);
   last_eval_mean = mean;
   last_eval_step = step;
@@ -642,33 +657,10 @@ EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episo
   agent->Initialize({env->observation_space(), env->action_space(), DeriveSeed(seed, kAgentStream),
                      steps, threads});
   agent->Load(summary.checkpoint / "agent");
-  std::vector<double> returns;
-  double lengths = 0;
-  Eigen::MatrixXd obs(FlatSize(env->observation_space()), 1), action;
-  Eigen::VectorXd first, act;
-  StepResult result;
-  for (int e = 0; e < episodes; ++e) {
-    env->Reset(DeriveSeed(DeriveSeed(seed, kEvalStream), e), first);
-    obs.col(0) = first;
-    double ret = 0;
-    for (bool done = false; !done;) {
-      agent->Act(obs, true, action);
-      act = action.col(0);
-      env->Step(act, result);
-      ret += result.reward;
-      lengths += 1;
-      done = result.terminated || result.truncated;
-      obs.col(0) = result.observation;
-    }
-    returns.push_back(ret);
-  }
-  double mean = 0, var = 0;
-  for (double r : returns) mean += r;
-  mean /= episodes;
-  for (double r : returns) var += (r - mean) * (r - mean);
-  summary.mean_return = mean;
-  summary.std_return = std::sqrt(var / episodes);
-  summary.mean_length = lengths / episodes;
+  const EvalStats stats = EvaluateEpisodes(*env, *agent, DeriveSeed(seed, kEvalStream), episodes);
+  summary.mean_return = stats.mean;
+  summary.std_return = stats.stddev;
+  summary.mean_length = stats.mean_length;
   summary.episodes = episodes;
   return summary;
 }

@@ -189,7 +189,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{
             "rollout --env cartpole --boundary height-band --set boundary.signal=cart_position "
             "--set boundary.low=1 --set boundary.high=0",
-            "boundary 'height-band': 'low' must be below 'high' (got 1 and 0)"},
+            "boundary 'height-band': 'low' must not be above 'high' (got 1 and 0)"},
         BadInput{"rollout --env cartpole --set limit=3", "is not PREFIX.KEY=VALUE"},
         BadInput{"rollout --env cartpole --episodes 0", "--episodes 0 must be at least 1"},
         BadInput{"rollout --env cartpole --seed minus", "--seed"},

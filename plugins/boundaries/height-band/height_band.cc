@@ -2,8 +2,6 @@
 
 #include <limits>
 
-#include "spotter/error.h"
-#include "spotter/format.h"
 #include "spotter/plugin.h"
 
 namespace spotter::boundaries {
@@ -21,32 +19,9 @@ ParamSchema HeightBand::Schema() {
 }
 
 HeightBand::HeightBand(const ParamValues& values)
-    : signal_name_(values.GetString("signal")),
-      low_(values.GetDouble("low")),
-      high_(values.GetDouble("high")),
-      penalty_(values.GetDouble("penalty")),
-      intervention_(values.GetString("intervention")) {
-  // The one rule across parameters: the band is not empty.
-  SPOTTER_THROW_UNLESS(low_ < high_, ParamError,
-                       "boundary 'height-band': 'low' must be below 'high' (got " +
-                           FormatDouble(low_) + " and " + FormatDouble(high_) + ")");
-}
-
-void HeightBand::Bind(const Env& env, const std::string& env_who) {
-  signal_ = BindSignal(env, env_who, "boundary 'height-band'", signal_name_);
-}
-
-std::optional<Contact> HeightBand::Check(const Env& env) const {
-  return CheckBand(env, signal_, low_, high_, penalty_);
-}
-
-std::vector<std::string> HeightBand::default_interventions() const {
-  return SplitList(intervention_);
-}
-
-bool HeightBand::ReachableOn(const Env& env) const {
-  return BandReachable(env, signal_, low_, high_);
-}
+    : BandBoundary("boundary 'height-band'", values.GetString("signal"), values.GetDouble("low"),
+                   values.GetDouble("high"), values.GetDouble("penalty"),
+                   values.GetString("intervention")) {}
 
 }  // namespace spotter::boundaries
 

@@ -62,13 +62,13 @@ TEST_F(HeightBandTest, DefaultInterventionsAreThePapersHopperOnes) {
             (std::vector<std::string>{"nudge", "zero-velocity"}));
 }
 
-TEST_F(HeightBandTest, AnEmptyBandIsAnError) {
+TEST_F(HeightBandTest, AnInvertedBandIsAnError) {
   try {
     registry_.Create<PluginKind::kBoundary>("height-band", {{"low", "2"}, {"high", "1"}});
     FAIL();
   } catch (const ParamError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("boundary 'height-band': 'low' must be below 'high' (got 2 "
-                                    "and 1)"));
+    EXPECT_THAT(e.what(), HasSubstr("boundary 'height-band': 'low' must not be above 'high' "
+                                    "(got 2 and 1)"));
   }
 }
 

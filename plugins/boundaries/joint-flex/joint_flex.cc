@@ -14,27 +14,11 @@ ParamSchema JointFlex::Schema() {
       .String("intervention", "push", "default interventions when --intervention is not given");
 }
 
+// The flex limit is the band [-limit, +limit].
 JointFlex::JointFlex(const ParamValues& values)
-    : signal_name_(values.GetString("signal")),
-      limit_rad_(values.GetDouble("limit")),
-      penalty_(values.GetDouble("penalty")),
-      intervention_(values.GetString("intervention")) {}
-
-void JointFlex::Bind(const Env& env, const std::string& env_who) {
-  signal_ = BindSignal(env, env_who, "boundary 'joint-flex'", signal_name_);
-}
-
-std::optional<Contact> JointFlex::Check(const Env& env) const {
-  return CheckBand(env, signal_, -limit_rad_, limit_rad_, penalty_);
-}
-
-std::vector<std::string> JointFlex::default_interventions() const {
-  return SplitList(intervention_);
-}
-
-bool JointFlex::ReachableOn(const Env& env) const {
-  return BandReachable(env, signal_, -limit_rad_, limit_rad_);
-}
+    : BandBoundary("boundary 'joint-flex'", values.GetString("signal"), -values.GetDouble("limit"),
+                   values.GetDouble("limit"), values.GetDouble("penalty"),
+                   values.GetString("intervention")) {}
 
 }  // namespace spotter::boundaries
 

@@ -16,27 +16,12 @@ ParamSchema RingAngle::Schema() {
       .String("intervention", "push", "default interventions when --intervention is not given");
 }
 
+// The ring is the band [-limit, +limit], in radians.
 RingAngle::RingAngle(const ParamValues& values)
-    : signal_name_(values.GetString("signal")),
-      limit_rad_(values.GetDouble("limit") * M_PI / 180.0),
-      penalty_(values.GetDouble("penalty")),
-      intervention_(values.GetString("intervention")) {}
-
-void RingAngle::Bind(const Env& env, const std::string& env_who) {
-  signal_ = BindSignal(env, env_who, "boundary 'ring-angle'", signal_name_);
-}
-
-std::optional<Contact> RingAngle::Check(const Env& env) const {
-  return CheckBand(env, signal_, -limit_rad_, limit_rad_, penalty_);
-}
-
-std::vector<std::string> RingAngle::default_interventions() const {
-  return SplitList(intervention_);
-}
-
-bool RingAngle::ReachableOn(const Env& env) const {
-  return BandReachable(env, signal_, -limit_rad_, limit_rad_);
-}
+    : BandBoundary("boundary 'ring-angle'", values.GetString("signal"),
+                   -values.GetDouble("limit") * M_PI / 180.0,
+                   values.GetDouble("limit") * M_PI / 180.0, values.GetDouble("penalty"),
+                   values.GetString("intervention")) {}
 
 }  // namespace spotter::boundaries
 
