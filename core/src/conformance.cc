@@ -397,6 +397,9 @@ void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry
   std::string state;
   if (!a->SaveState(state)) throw Skipped("the env cannot save its state; resume is not exact");
   b->LoadState(state);
+  std::string again;
+  Expect(b->SaveState(again) && again == state,
+         "SaveState() right after LoadState() gives other bytes: the load is not exact");
   a->Observe(obs);
   b->Observe(obs_b);
   Expect(obs == obs_b,
@@ -416,6 +419,11 @@ void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry
       Expect(obs == obs_b, "the restored env reset differently (random stream not restored)");
     }
   }
+  // The raw states too: float observations can hide a last-bit difference that is growing.
+  std::string sa, sb;
+  a->SaveState(sa);
+  b->SaveState(sb);
+  Expect(sa == sb, "after 400 steps the restored env's state differs from the original's");
   try {
     b->LoadState("garbage");
   } catch (const Error&) {

@@ -100,6 +100,24 @@ TEST(Train, StoppedAndResumedGivesTheUninterruptedNumbers) {
   }
 }
 
+TEST(Train, PpoStoppedMidRolloutAndResumedGivesTheUninterruptedNumbers) {
+  // The learning agent: weights, Adam's moments, both normalizations, the generator and a part
+  // of a rollout are in the checkpoint, and the envs' physics bit for bit.
+  const auto whole = RunDir("ppo_whole"), parts = RunDir("ppo_parts");
+  const std::string args =
+      "train --env cartpole --agent ppo --steps 16000 --seed 3 --eval-every 4000 --set "
+      "agent.norm_obs=true --set agent.norm_reward=true --out ";
+  ASSERT_EQ(Spotter(args + "'" + whole.string() + "'").code, 0);
+  ASSERT_EQ(Spotter(args + "'" + parts.string() + "' --stop-at-step 6004").code, 3);
+  const auto resumed = Spotter("train --resume '" + parts.string() + "'");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  for (const char* f : {"episodes.csv", "eval.csv", "updates.csv"}) {
+    EXPECT_EQ(Slurp(whole / f), Slurp(parts / f)) << f;
+  }
+  EXPECT_EQ(Slurp(whole / "checkpoints/final/agent/ppo_state.bin"),
+            Slurp(parts / "checkpoints/final/agent/ppo_state.bin"));
+}
+
 TEST(Train, SigintWritesACheckpointAndResumeContinues) {
   // A long run, interrupted for real. Whatever step it stopped at, resuming to a plan of
   // stop + 5000 steps must give what an uninterrupted run of that length gives.

@@ -363,6 +363,121 @@ TEST_F(PpoAgent, SaveThenLoadContinuesBitIdentically) {
   }
 }
 
+/// Real cartpole envs driven as the trainer drives them (auto-reset, the final observation as
+/// next_observations on done) by a lead agent, whose actions step the envs, and followers that
+/// see the same inputs and must propose the same actions and report the same update metrics.
+struct CartPoleRig {
+  CartPoleRig(Registry& registry, int envs, const Settings& env_settings) {
+    Eigen::VectorXd o;
+    for (int e = 0; e < envs; ++e) {
+      env.push_back(registry.Create<PluginKind::kEnv>("cartpole", env_settings));
+      env.back()->Reset(DeriveSeed(3, std::uint64_t(e)), o);
+      obs.conservativeResize(o.size(), e + 1);
+      obs.col(e) = o;
+    }
+  }
+  /// The training Act() of this step.
+  Eigen::MatrixXd Act(Agent& lead, const std::vector<Agent*>& followers) {
+    Eigen::MatrixXd actions, other;
+    lead.Act(obs, false, actions);
+    for (Agent* f : followers) {
+      f->Act(obs, false, other);
+      EXPECT_EQ(other, actions) << "step " << step;
+    }
+    return actions;
+  }
+  /// The rest of the step: the envs, Observe(), Update() when due. The lead also evaluates
+  /// (deterministic Act() of 1 and of 3 columns) every `eval_every` steps, the followers not.
+  void Finish(Agent& lead, const std::vector<Agent*>& followers, const Eigen::MatrixXd& actions,
+              int eval_every) {
+    const Eigen::Index envs = obs.cols();
+    Eigen::MatrixXd next(obs.rows(), envs), after(obs.rows(), envs), eval;
+    Eigen::VectorXd rewards(envs), first;
+    std::vector<bool> terminated(envs), truncated(envs);
+    StepResult result;
+    for (Eigen::Index e = 0; e < envs; ++e) {
+      env[e]->Step(actions.col(e), result);
+      next.col(e) = after.col(e) = result.observation;
+      rewards[e] = result.reward;
+      terminated[e] = result.terminated;
+      truncated[e] = result.truncated;
+      if (result.terminated || result.truncated) {
+        env[e]->Reset(std::nullopt, first);
+        after.col(e) = first;
+      }
+    }
+    const TransitionBatch batch{obs, actions, rewards, next, terminated, truncated};
+    const bool due = lead.Observe(batch);
+    for (Agent* f : followers) EXPECT_EQ(f->Observe(batch), due) << "step " << step;
+    if (due) {
+      const std::vector<Metric> metrics = lead.Update();
+      ++updates;
+      for (Agent* f : followers) {
+        const std::vector<Metric> m = f->Update();
+        ASSERT_EQ(m.size(), metrics.size());
+        for (std::size_t i = 0; i < m.size(); ++i)
+          EXPECT_EQ(m[i].value, metrics[i].value) << m[i].name << " at step " << step;
+      }
+    }
+    obs.swap(after);
+    if (eval_every > 0 && step % eval_every == 0) {
+      lead.Act(obs.leftCols(1), true, eval);
+      lead.Act(obs.leftCols(3), true, eval);
+    }
+    ++step;
+  }
+  void Run(Agent& lead, const std::vector<Agent*>& followers, int steps, int eval_every) {
+    for (int k = 0; k < steps && !::testing::Test::HasFailure(); ++k)
+      Finish(lead, followers, Act(lead, followers), eval_every);
+  }
+  std::vector<PluginPtr<Env>> env;
+  Eigen::MatrixXd obs;
+  int step = 0;
+  int updates = 0;
+};
+
+TEST_F(PpoAgent, ResumeOnCartPoleContinuesBitIdentically) {
+  // The trainer's stop and resume, in process: an agent trained on the real env is saved in the
+  // middle of a rollout (after an Observe(), as the trainer saves, and once with a step pending),
+  // each state is loaded into a fresh agent, and all go on in lockstep through three more
+  // updates. Episodes truncated at 40 steps make Observe() bootstrap inside the rollout too; the
+  // original's evaluations change the sizes of its work space, never its numbers.
+  Registry all;
+  all.AddDefaultLocations();
+  CartPoleRig rig(all, 4, {{"max_episode_steps", "40"}});
+  auto make = [&](std::uint64_t seed) {
+    auto agent = registry_.Create<PluginKind::kAgent>("ppo");  // num_envs 4, num_steps 128
+    agent->Initialize(
+        {rig.env[0]->observation_space(), rig.env[0]->action_space(), seed, 30000, 1});
+    return agent;
+  };
+  auto original = make(2);
+  rig.Run(*original, {}, 3001, 250);  // 23 updates, then 57 steps into the next rollout
+  ASSERT_EQ(rig.updates, 23);
+  const auto dir = TempDir("ppo_resume");
+  original->Save(dir);
+  auto resumed = make(99);
+  resumed->Load(dir);
+  rig.Run(*original, {resumed.get()}, 37, 5);
+  // Saved between Act() and Observe().
+  const Eigen::MatrixXd actions = rig.Act(*original, {resumed.get()});
+  const auto pending_dir = TempDir("ppo_resume_pending");
+  original->Save(pending_dir);
+  auto pending = make(98);
+  pending->Load(pending_dir);
+  rig.Finish(*original, {resumed.get(), pending.get()}, actions, 7);
+  rig.Run(*original, {resumed.get(), pending.get()}, 300, 7);
+  EXPECT_EQ(rig.updates, 26);
+  std::vector<std::string> bytes;
+  for (Agent* a : {original.get(), resumed.get(), pending.get()}) {
+    const auto out = TempDir("ppo_resume_end");
+    a->Save(out);
+    bytes.push_back(Slurp(out / "ppo_state.bin"));
+  }
+  EXPECT_TRUE(bytes[1] == bytes[0]) << "resumed after Observe(): other Save() bytes";
+  EXPECT_TRUE(bytes[2] == bytes[0]) << "resumed with a step pending: other Save() bytes";
+}
+
 TEST_F(PpoAgent, SameSeedSameUpdatesOtherSeedOtherActions) {
   Loop l1(5), l2(5), l3(5);
   auto a = Make(Discrete(2), 3, kSmall), b = Make(Discrete(2), 3, kSmall),

@@ -173,7 +173,13 @@ void CartPole::LoadState(const std::string& in) {
   int b = 0;
   for (dBodyID body : {cart_, pole_}) {
     dBodySetPosition(body, pos[b][0], pos[b][1], pos[b][2]);
+    // dBodySetQuaternion normalizes its argument again, which can change the last bit of a
+    // quaternion the integrator already normalized; write the saved one back exactly and
+    // rebuild the rotation matrix from it, as the integrator does.
     dBodySetQuaternion(body, quat[b]);
+    dReal* q = const_cast<dReal*>(dBodyGetQuaternion(body));
+    for (int k = 0; k < 4; ++k) q[k] = quat[b][k];
+    dQtoR(q, const_cast<dReal*>(dBodyGetRotation(body)));
     dBodySetLinearVel(body, lin[b][0], lin[b][1], lin[b][2]);
     dBodySetAngularVel(body, ang[b][0], ang[b][1], ang[b][2]);
     ++b;

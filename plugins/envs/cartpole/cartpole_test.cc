@@ -695,4 +695,41 @@ TEST(CartPole, RestoringActionsMoveTheSignals) {
   ExpectThrowWith<spotter::ContractError>([&] { env->ReadSignal(5); }, {"signal index 5"});
 }
 
+TEST(CartPole, LoadStateRestoresTheSavedStateBitForBit) {
+  // At many points of random episodes: SaveState() right after LoadState() gives the saved
+  // bytes, and the restored instance then steps bit for bit like the original. The raw states
+  // are compared, not only the float observations, which hide a last-bit difference until it
+  // has grown.
+  spotter::Rng rng(5);
+  auto a = Make();
+  Eigen::VectorXd o;
+  StepResult ra, rb;
+  a->Reset(5, o);
+  for (int point = 0; point < 60; ++point) {
+    for (int t = 0, n = 1 + static_cast<int>(rng.UniformInt(30)); t < n; ++t) {
+      a->Step(Action(static_cast<double>(rng.UniformInt(2))), ra);
+      if (ra.terminated || ra.truncated) a->Reset(std::nullopt, o);
+    }
+    std::string saved, again, sa, sb;
+    ASSERT_TRUE(a->SaveState(saved));
+    auto b = Make();
+    b->Reset(1, o);
+    b->LoadState(saved);
+    ASSERT_TRUE(b->SaveState(again));
+    ASSERT_TRUE(again == saved) << "SaveState() after LoadState() differs at point " << point;
+    for (int t = 0; t < 20; ++t) {
+      const auto action = Action(static_cast<double>(rng.UniformInt(2)));
+      a->Step(action, ra);
+      b->Step(action, rb);
+      a->SaveState(sa);
+      b->SaveState(sb);
+      ASSERT_TRUE(sa == sb) << "the restored env diverged " << t << " steps after point " << point;
+      if (ra.terminated || ra.truncated) {
+        a->Reset(std::nullopt, o);
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
