@@ -21,15 +21,6 @@ void Expect(bool condition, const std::string& message) {
   if (!condition) throw Failed(message);
 }
 
-std::string Vec(const Eigen::VectorXd& v) {
-  std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (i) out += ", ";
-    AppendDouble(out, v[i]);
-  }
-  return out + "]";
-}
-
 bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
 PluginPtr<Env> MakeEnv(const PluginEntry& entry, const Settings& settings = {}) {
@@ -173,7 +164,7 @@ void EnvResetObservationIsInSpace(const Registry&, const PluginEntry& entry) {
     Eigen::VectorXd obs;
     env->Reset(seed, obs);
     Expect(Contains(env->observation_space(), obs),
-           "reset(" + std::to_string(seed) + ") observation " + Vec(obs) + " is not in " +
+           "reset(" + std::to_string(seed) + ") observation " + FormatVector(obs) + " is not in " +
                Describe(env->observation_space()));
   }
 }
@@ -190,7 +181,7 @@ void EnvDifferentSeedsDifferentResets(const Registry&, const PluginEntry& entry)
   Eigen::VectorXd a, b, c;
   env->Reset(1, a);
   env->Reset(2, b);
-  Expect(a != b, "reset(1) and reset(2) gave the same observation " + Vec(a));
+  Expect(a != b, "reset(1) and reset(2) gave the same observation " + FormatVector(a));
   env->Reset(1, c);
   Expect(a == c, "reset(1) twice gave different observations");
   env->Reset(std::nullopt, c);
@@ -223,11 +214,12 @@ void EnvRandomStepsStayFiniteAndInSpace(const Registry&, const PluginEntry& entr
   for (int t = 0; t < 1000; ++t) {
     SampleInto(env->action_space(), rng, action);
     env->Step(action, result);
-    Expect(AllFinite(result.observation),
-           "non-finite observation " + Vec(result.observation) + " at step " + std::to_string(t));
+    Expect(AllFinite(result.observation), "non-finite observation " +
+                                              FormatVector(result.observation) + " at step " +
+                                              std::to_string(t));
     Expect(std::isfinite(result.reward), "non-finite reward at step " + std::to_string(t));
     Expect(Contains(env->observation_space(), result.observation),
-           "observation " + Vec(result.observation) + " outside " +
+           "observation " + FormatVector(result.observation) + " outside " +
                Describe(env->observation_space()) + " at step " + std::to_string(t));
     if (result.terminated || result.truncated) env->Reset(std::nullopt, obs);
   }
@@ -301,7 +293,7 @@ void EnvSignalsAreUsable(const Registry&, const PluginEntry& entry) {
     for (int direction : {-1, +1}) {
       env->RestoringAction(i, direction, action);
       Expect(Contains(env->action_space(), action),
-             "restoring action " + Vec(action) + " of '" + s.name + "' (direction " +
+             "restoring action " + FormatVector(action) + " of '" + s.name + "' (direction " +
                  std::to_string(direction) + ") is not in " + Describe(env->action_space()));
     }
     Expect(s.coordinate >= -1, "signal '" + s.name + "' has coordinate < -1");
@@ -361,8 +353,8 @@ void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry) {
   gs->SetState(qpos, qvel);
   gs->GetState(qpos2, qvel2);
   Expect((qpos2 - qpos).cwiseAbs().maxCoeff() < 1e-9 && (qvel2 - qvel).cwiseAbs().maxCoeff() < 1e-9,
-         "wrote qpos " + Vec(qpos) + " qvel " + Vec(qvel) + ", read qpos " + Vec(qpos2) + " qvel " +
-             Vec(qvel2));
+         "wrote qpos " + FormatVector(qpos) + " qvel " + FormatVector(qvel) + ", read qpos " +
+             FormatVector(qpos2) + " qvel " + FormatVector(qvel2));
   // The same written state steps the same way in another instance.
   twin->generalized_state()->SetState(qpos, qvel);
   Eigen::VectorXd action;
@@ -402,8 +394,8 @@ void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry
          "SaveState() right after LoadState() gives other bytes: the load is not exact");
   a->Observe(obs);
   b->Observe(obs_b);
-  Expect(obs == obs_b,
-         "after LoadState() the observation differs: " + Vec(obs) + " vs " + Vec(obs_b));
+  Expect(obs == obs_b, "after LoadState() the observation differs: " + FormatVector(obs) + " vs " +
+                           FormatVector(obs_b));
   // Both continue bit for bit, through episode ends and unseeded resets.
   StepResult rb;
   for (int t = 0; t < 400; ++t) {
@@ -476,9 +468,9 @@ void AgentActionsAreInSpace(const Registry&, const PluginEntry& entry) {
         Expect(actions.cols() == obs.cols(),
                std::string(c.label) + ": one action per column expected");
         for (Eigen::Index i = 0; i < actions.cols(); ++i) {
-          Expect(Contains(c.action_space, actions.col(i)), std::string(c.label) + ": action " +
-                                                               Vec(actions.col(i)) + " not in " +
-                                                               Describe(c.action_space));
+          Expect(Contains(c.action_space, actions.col(i)),
+                 std::string(c.label) + ": action " + FormatVector(actions.col(i)) + " not in " +
+                     Describe(c.action_space));
         }
       }
     }
@@ -699,9 +691,9 @@ void PairExecutedActionIsInSpace(const Registry&, const Pairing& p) {
       SampleInto(rig.env->action_space(), rng, action);
       Eigen::VectorXd executed = action;
       rig.intervention->Apply(rig.contact, *rig.env, executed);
-      Expect(
-          Contains(rig.env->action_space(), executed),
-          "executed action " + Vec(executed) + " is not in " + Describe(rig.env->action_space()));
+      Expect(Contains(rig.env->action_space(), executed),
+             "executed action " + FormatVector(executed) + " is not in " +
+                 Describe(rig.env->action_space()));
     }
   }
 }
@@ -723,14 +715,15 @@ void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
     Expect(rig.env->generalized_state() != nullptr, "kStopsMotion on an env without state");
     rig.env->generalized_state()->GetState(qpos, qvel);
     Expect(qvel.size() == 0 || qvel.cwiseAbs().maxCoeff() == 0.0,
-           "generalized velocities read back as " + Vec(qvel) + ", not zero");
+           "generalized velocities read back as " + FormatVector(qvel) + ", not zero");
   }
   if (effects & kSetsAction) {
     Eigen::VectorXd restoring;
     rig.env->RestoringAction(rig.contact.signal, rig.contact.direction, restoring);
     if (std::holds_alternative<Discrete>(rig.env->action_space())) {
-      Expect(executed == restoring, "the executed action " + Vec(executed) +
-                                        " is not the env's restoring action " + Vec(restoring));
+      Expect(executed == restoring, "the executed action " + FormatVector(executed) +
+                                        " is not the env's restoring action " +
+                                        FormatVector(restoring));
     }
   }
   if (effects == kNoEffect) {

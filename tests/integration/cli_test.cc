@@ -65,7 +65,10 @@ TEST(Cli, EveryPluginReadmeHoldsTheTableDescribeGenerates) {
   for (const auto& kind_dir : fs::directory_iterator(plugins)) {
     if (!kind_dir.is_directory()) continue;
     for (const auto& dir : fs::directory_iterator(kind_dir.path())) {
-      if (!fs::exists(dir.path() / "CMakeLists.txt")) continue;
+      // A plugin folder is one that makes a plugin (ode_support is a helper library).
+      if (Slurp(dir.path() / "CMakeLists.txt").find("spotter_add_plugin(") == std::string::npos) {
+        continue;
+      }
       const std::string name = dir.path().filename().string();
       const auto o = Spotter("describe " + name + " --markdown");
       ASSERT_EQ(o.code, 0) << name << ": " << o.err;

@@ -33,4 +33,15 @@ inline void AppendFloat(std::string& out, float value) {
   out.append(buffer, result.ptr);
 }
 
+/// "[1, 0.5, -2]": the shortest round-trip text of each entry of a vector (Eigen or std).
+template <class Vector>
+std::string FormatVector(const Vector& v) {
+  std::string text = "[";
+  for (decltype(v.size()) i = 0; i < v.size(); ++i) {
+    if (i > 0) text += ", ";
+    AppendDouble(text, static_cast<double>(v[i]));
+  }
+  return text + "]";
+}
+
 }  // namespace spotter

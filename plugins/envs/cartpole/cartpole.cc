@@ -1,5 +1,7 @@
 #include "cartpole.h"
 
+#include "ode_support.h"
+
 #include <ode/ode.h>
 
 #include <cmath>
@@ -28,21 +30,6 @@ constexpr double kThetaThreshold = 12 * 2 * M_PI / 360;
 // pole's angular velocity on y, a principal axis.
 constexpr double kPoleInertia = kPoleMass * (2 * kHalfLength) * (2 * kHalfLength) / 12;
 constexpr double kPoleAxialInertia = 1e-6 * kPoleInertia;
-
-/// dInitODE2 once per process. ODE is never closed: other instances may live until exit.
-void InitOdeOnce() {
-  static const bool initialized = [] { return dInitODE2(0) != 0; }();
-  SPOTTER_THROW_UNLESS(initialized, Error, std::string(kWho) + ": dInitODE2 failed");
-}
-
-std::string FormatAction(const Eigen::VectorXd& action) {
-  std::string text = "[";
-  for (Eigen::Index i = 0; i < action.size(); ++i) {
-    if (i > 0) text += ", ";
-    AppendDouble(text, action[i]);
-  }
-  return text + "]";
-}
 
 }  // namespace
 
@@ -85,7 +72,7 @@ CartPole::CartPole(const ParamValues& values)
   SPOTTER_THROW_UNLESS(force_mag_ > 0, ParamError,
                        std::string(kWho) + ": parameter 'force_mag' = '" +
                            FormatDouble(force_mag_) + "' is out of range (0, 1000] N");
-  InitOdeOnce();
+  ode_support::InitOde(kWho);
 
   // A world of its own, gravity along -z. ODE's default ERP (0.2) and CFM (1e-10 in double)
   // only pull back the small joint drift of integrating at velocity level; there are no contacts.
@@ -143,12 +130,8 @@ bool CartPole::SaveState(std::string& out) const {
   // The bodies' raw ODE state (not the generalized coordinates, which would round), the episode
   // bookkeeping and the random stream.
   StateWriter w(out, "cartpole/1");
-  for (dBodyID body : {cart_, pole_}) {
-    w.PutArray(dBodyGetPosition(body), 3);
-    w.PutArray(dBodyGetQuaternion(body), 4);
-    w.PutArray(dBodyGetLinearVel(body), 3);
-    w.PutArray(dBodyGetAngularVel(body), 3);
-  }
+  ode_support::WriteBody(w, cart_);
+  ode_support::WriteBody(w, pole_);
   w.Put(steps_);
   w.Put(ended_);
   w.Put(reset_once_);
@@ -158,32 +141,15 @@ bool CartPole::SaveState(std::string& out) const {
 
 void CartPole::LoadState(const std::string& in) {
   StateReader r(in, "cartpole/1", kWho);
-  double pos[2][3], quat[2][4], lin[2][3], ang[2][3];
-  for (int b = 0; b < 2; ++b) {
-    r.GetArray(pos[b], 3);
-    r.GetArray(quat[b], 4);
-    r.GetArray(lin[b], 3);
-    r.GetArray(ang[b], 3);
-  }
+  const ode_support::BodyState cart = ode_support::ReadBody(r);
+  const ode_support::BodyState pole = ode_support::ReadBody(r);
   const int steps = r.Get<int>();
   const bool ended = r.Get<bool>(), reset_once = r.Get<bool>();
   Rng rng;
   r.GetRng(rng);
   r.Finish();
-  int b = 0;
-  for (dBodyID body : {cart_, pole_}) {
-    dBodySetPosition(body, pos[b][0], pos[b][1], pos[b][2]);
-    // dBodySetQuaternion normalizes its argument again, which can change the last bit of a
-    // quaternion the integrator already normalized; write the saved one back exactly and
-    // rebuild the rotation matrix from it, as the integrator does.
-    dBodySetQuaternion(body, quat[b]);
-    dReal* q = const_cast<dReal*>(dBodyGetQuaternion(body));
-    for (int k = 0; k < 4; ++k) q[k] = quat[b][k];
-    dQtoR(q, const_cast<dReal*>(dBodyGetRotation(body)));
-    dBodySetLinearVel(body, lin[b][0], lin[b][1], lin[b][2]);
-    dBodySetAngularVel(body, ang[b][0], ang[b][1], ang[b][2]);
-    ++b;
-  }
+  ode_support::RestoreBody(cart_, cart);
+  ode_support::RestoreBody(pole_, pole);
   steps_ = steps;
   ended_ = ended;
   reset_once_ = reset_once;
@@ -201,7 +167,7 @@ void CartPole::Step(const Eigen::VectorXd& action, StepResult& result) {
   }
   // The action must be 0 or 1.
   if (!Contains(action_space_, action)) {
-    throw ContractError(std::string(kWho) + ": action " + FormatAction(action) +
+    throw ContractError(std::string(kWho) + ": action " + FormatVector(action) +
                         " is not in Discrete(2); allowed: [0] (push -x) or [1] (push +x)");
   }
 
@@ -282,7 +248,7 @@ void CartPole::SetState(const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel
                            std::to_string(qpos.size()) + " and " + std::to_string(qvel.size()));
   SPOTTER_THROW_UNLESS(qpos.allFinite() && qvel.allFinite(), Error,
                        std::string(kWho) + ": SetState() needs finite values; got qpos " +
-                           FormatAction(qpos) + ", qvel " + FormatAction(qvel));
+                           FormatVector(qpos) + ", qvel " + FormatVector(qvel));
   WriteState(qpos[0], qvel[0], qpos[1], qvel[1]);
 }
 

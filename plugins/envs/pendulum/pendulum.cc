@@ -1,5 +1,7 @@
 #include "pendulum.h"
 
+#include "ode_support.h"
+
 #include <ode/ode.h>
 
 #include <algorithm>
@@ -26,21 +28,6 @@ constexpr double kDt = 0.05;
 // part: the hinge keeps the rod's angular velocity on y, a principal axis.
 constexpr double kRodInertia = kMass * kLength * kLength / 12;
 constexpr double kRodAxialInertia = 1e-6 * kRodInertia;
-
-/// dInitODE2 once per process. ODE is never closed: other instances may live until exit.
-void InitOdeOnce() {
-  static const bool initialized = [] { return dInitODE2(0) != 0; }();
-  SPOTTER_THROW_UNLESS(initialized, Error, std::string(kWho) + ": dInitODE2 failed");
-}
-
-std::string FormatVector(const Eigen::VectorXd& v) {
-  std::string text = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (i > 0) text += ", ";
-    AppendDouble(text, v[i]);
-  }
-  return text + "]";
-}
 
 /// Gymnasium's angle_normalize: ((x + pi) mod 2 pi) - pi, in [-pi, pi).
 double NormalizeAngle(double x) {
@@ -86,7 +73,7 @@ Pendulum::Pendulum(const ParamValues& values)
                 "angle of the rod from upright in [-pi, pi), > 0 leaning toward +x", 0},
                {"pole_angular_velocity", "rad/s", "angular velocity of the rod, > 0 toward +x"}},
       names_{"hinge"} {
-  InitOdeOnce();
+  ode_support::InitOde(kWho);
 
   // A world of its own, gravity along -z. ODE's default ERP (0.2) has nothing to do: every step
   // ends by placing the rod exactly on the hinge. CFM 0 makes the hinge rigid (the default
@@ -141,10 +128,7 @@ bool Pendulum::SaveState(std::string& out) const {
   // The body's raw ODE state (not the generalized coordinates, which would round), the episode
   // bookkeeping and the random stream.
   StateWriter w(out, "pendulum/1");
-  w.PutArray(dBodyGetPosition(rod_), 3);
-  w.PutArray(dBodyGetQuaternion(rod_), 4);
-  w.PutArray(dBodyGetLinearVel(rod_), 3);
-  w.PutArray(dBodyGetAngularVel(rod_), 3);
+  ode_support::WriteBody(w, rod_);
   w.Put(steps_);
   w.Put(ended_);
   w.Put(reset_once_);
@@ -154,28 +138,13 @@ bool Pendulum::SaveState(std::string& out) const {
 
 void Pendulum::LoadState(const std::string& in) {
   StateReader r(in, "pendulum/1", kWho);
-  double pos[3], quat[4], lin[3], ang[3];
-  r.GetArray(pos, 3);
-  r.GetArray(quat, 4);
-  r.GetArray(lin, 3);
-  r.GetArray(ang, 3);
+  const ode_support::BodyState rod = ode_support::ReadBody(r);
   const int steps = r.Get<int>();
   const bool ended = r.Get<bool>(), reset_once = r.Get<bool>();
   Rng rng;
   r.GetRng(rng);
   r.Finish();
-  dBodySetPosition(rod_, pos[0], pos[1], pos[2]);
-  // dBodySetQuaternion normalizes its argument again, which can change the last bit of a
-  // quaternion already normalized; write the saved one back exactly and rebuild the rotation
-  // matrix from it, as the integrator does.
-  dBodySetQuaternion(rod_, quat);
-  dReal* q = const_cast<dReal*>(dBodyGetQuaternion(rod_));
-  for (int k = 0; k < 4; ++k) q[k] = quat[k];
-  dQtoR(q, const_cast<dReal*>(dBodyGetRotation(rod_)));
-  dBodySetLinearVel(rod_, lin[0], lin[1], lin[2]);
-  dBodySetAngularVel(rod_, ang[0], ang[1], ang[2]);
-  dBodySetForce(rod_, 0, 0, 0);
-  dBodySetTorque(rod_, 0, 0, 0);
+  ode_support::RestoreBody(rod_, rod);
   steps_ = steps;
   ended_ = ended;
   reset_once_ = reset_once;
