@@ -48,7 +48,7 @@ ParamSchema CartPole::Schema() {
 }
 
 CartPole::CartPole(const ParamValues& values)
-    : max_episode_steps_(static_cast<int>(values.GetInt("max_episode_steps"))),
+    : episode_(static_cast<int>(values.GetInt("max_episode_steps"))),
       force_mag_(values.GetDouble("force_mag")),
       substeps_(static_cast<int>(values.GetInt("substeps"))),
       reset_noise_(values.GetDouble("reset_noise")),
@@ -120,9 +120,7 @@ void CartPole::Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observa
   reset_qpos_ << s[0], s[2];
   reset_qvel_ << s[1], s[3];
   SetState(reset_qpos_, reset_qvel_);
-  steps_ = 0;
-  ended_ = false;
-  reset_once_ = true;
+  episode_.Start();
   Observe(observation);
 }
 
@@ -132,9 +130,7 @@ bool CartPole::SaveState(std::string& out) const {
   StateWriter w(out, "cartpole/1");
   ode_support::WriteBody(w, cart_);
   ode_support::WriteBody(w, pole_);
-  w.Put(steps_);
-  w.Put(ended_);
-  w.Put(reset_once_);
+  episode_.Write(w);
   w.PutRng(rng_);
   return true;
 }
@@ -143,28 +139,19 @@ void CartPole::LoadState(const std::string& in) {
   StateReader r(in, "cartpole/1", kWho);
   const ode_support::BodyState cart = ode_support::ReadBody(r);
   const ode_support::BodyState pole = ode_support::ReadBody(r);
-  const int steps = r.Get<int>();
-  const bool ended = r.Get<bool>(), reset_once = r.Get<bool>();
+  const EpisodeClock episode = episode_.Read(r);
   Rng rng;
   r.GetRng(rng);
   r.Finish();
   ode_support::RestoreBody(cart_, cart);
   ode_support::RestoreBody(pole_, pole);
-  steps_ = steps;
-  ended_ = ended;
-  reset_once_ = reset_once;
+  episode_ = episode;
   rng_ = rng;
 }
 
 void CartPole::Step(const Eigen::VectorXd& action, StepResult& result) {
   // The episode must be running.
-  if (ended_) {
-    throw ContractError(std::string(kWho) +
-                        (reset_once_ ? ": Step() called after the episode ended; call Reset() "
-                                       "first"
-                                     : ": Step() called before the first Reset(); call Reset() "
-                                       "first"));
-  }
+  episode_.RequireRunning(kWho);
   // The action must be 0 or 1.
   if (!Contains(action_space_, action)) {
     throw ContractError(std::string(kWho) + ": action " + FormatVector(action) +
@@ -183,11 +170,9 @@ void CartPole::Step(const Eigen::VectorXd& action, StepResult& result) {
   // Termination on the state after the step (strict), truncation on the step count.
   double s[4];
   ReadState(s);
-  ++steps_;
   result.reward = 1.0;
   result.terminated = std::abs(s[0]) > kXThreshold || std::abs(s[2]) > kThetaThreshold;
-  result.truncated = steps_ >= max_episode_steps_;
-  ended_ = result.terminated || result.truncated;
+  result.truncated = episode_.Tick(result.terminated);
 
   // The observation, float32 values.
   if (result.observation.size() != 4) result.observation.resize(4);

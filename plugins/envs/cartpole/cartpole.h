@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spotter/env.h"
+#include "spotter/episode.h"
 #include "spotter/params.h"
 #include "spotter/rng.h"
 #include "spotter/space.h"
@@ -38,7 +39,7 @@ class CartPole final : public Env, public GeneralizedState {
   void Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observation) override;
   void Step(const Eigen::VectorXd& action, StepResult& result) override;
   void Observe(Eigen::VectorXd& observation) const override;
-  int max_episode_steps() const override { return max_episode_steps_; }
+  int max_episode_steps() const override { return episode_.max_steps(); }
   double reward_threshold() const override { return 475.0; }
   const std::vector<SignalInfo>& signals() const override { return signals_; }
   double ReadSignal(std::size_t index) const override;
@@ -59,7 +60,7 @@ class CartPole final : public Env, public GeneralizedState {
   /// Places both bodies consistently with the joints.
   void WriteState(double x, double x_dot, double theta, double theta_dot);
 
-  const int max_episode_steps_;
+  EpisodeClock episode_;
   const double force_mag_;
   const int substeps_;
   const double reset_noise_;
@@ -78,10 +79,6 @@ class CartPole final : public Env, public GeneralizedState {
   Rng rng_;
   Eigen::VectorXd reset_qpos_ = Eigen::VectorXd::Zero(2);
   Eigen::VectorXd reset_qvel_ = Eigen::VectorXd::Zero(2);
-  int steps_ = 0;
-  /// True before the first Reset() and after a terminated or truncated step.
-  bool ended_ = true;
-  bool reset_once_ = false;
 };
 
 }  // namespace spotter::envs

@@ -59,7 +59,7 @@ ParamSchema Pendulum::Schema() {
 }
 
 Pendulum::Pendulum(const ParamValues& values)
-    : max_episode_steps_(static_cast<int>(values.GetInt("max_episode_steps"))),
+    : episode_(static_cast<int>(values.GetInt("max_episode_steps"))),
       g_(values.GetDouble("g")),
       max_speed_(values.GetDouble("max_speed")),
       max_torque_(values.GetDouble("max_torque")),
@@ -118,9 +118,7 @@ void Pendulum::Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observa
   reset_qpos_[0] = theta;
   reset_qvel_[0] = theta_dot;
   SetState(reset_qpos_, reset_qvel_);
-  steps_ = 0;
-  ended_ = false;
-  reset_once_ = true;
+  episode_.Start();
   Observe(observation);
 }
 
@@ -129,9 +127,7 @@ bool Pendulum::SaveState(std::string& out) const {
   // bookkeeping and the random stream.
   StateWriter w(out, "pendulum/1");
   ode_support::WriteBody(w, rod_);
-  w.Put(steps_);
-  w.Put(ended_);
-  w.Put(reset_once_);
+  episode_.Write(w);
   w.PutRng(rng_);
   return true;
 }
@@ -139,27 +135,18 @@ bool Pendulum::SaveState(std::string& out) const {
 void Pendulum::LoadState(const std::string& in) {
   StateReader r(in, "pendulum/1", kWho);
   const ode_support::BodyState rod = ode_support::ReadBody(r);
-  const int steps = r.Get<int>();
-  const bool ended = r.Get<bool>(), reset_once = r.Get<bool>();
+  const EpisodeClock episode = episode_.Read(r);
   Rng rng;
   r.GetRng(rng);
   r.Finish();
   ode_support::RestoreBody(rod_, rod);
-  steps_ = steps;
-  ended_ = ended;
-  reset_once_ = reset_once;
+  episode_ = episode;
   rng_ = rng;
 }
 
 void Pendulum::Step(const Eigen::VectorXd& action, StepResult& result) {
   // The episode must be running.
-  if (ended_) {
-    throw ContractError(std::string(kWho) +
-                        (reset_once_ ? ": Step() called after the episode ended; call Reset() "
-                                       "first"
-                                     : ": Step() called before the first Reset(); call Reset() "
-                                       "first"));
-  }
+  episode_.RequireRunning(kWho);
   // One finite torque; values outside the bounds are clipped, as Gymnasium does.
   if (action.size() != 1 || !std::isfinite(action[0])) {
     throw ContractError(std::string(kWho) + ": action " + FormatVector(action) +
@@ -192,10 +179,8 @@ void Pendulum::Step(const Eigen::VectorXd& action, StepResult& result) {
   WriteState(new_theta, new_theta_dot);
 
   // Never terminated; truncated on the step count.
-  ++steps_;
   result.terminated = false;
-  result.truncated = steps_ >= max_episode_steps_;
-  ended_ = result.truncated;
+  result.truncated = episode_.Tick(false);
   Observe(result.observation);
 }
 

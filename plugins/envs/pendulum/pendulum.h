@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spotter/env.h"
+#include "spotter/episode.h"
 #include "spotter/params.h"
 #include "spotter/rng.h"
 #include "spotter/space.h"
@@ -39,7 +40,7 @@ class Pendulum final : public Env, public GeneralizedState {
   void Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observation) override;
   void Step(const Eigen::VectorXd& action, StepResult& result) override;
   void Observe(Eigen::VectorXd& observation) const override;
-  int max_episode_steps() const override { return max_episode_steps_; }
+  int max_episode_steps() const override { return episode_.max_steps(); }
   /// Gymnasium registers no reward_threshold for Pendulum-v1; -200 is Spotter's choice.
   double reward_threshold() const override { return -200.0; }
   const std::vector<SignalInfo>& signals() const override { return signals_; }
@@ -62,7 +63,7 @@ class Pendulum final : public Env, public GeneralizedState {
   void WriteState(double theta, double theta_dot);
   void WriteObservation(double theta, double theta_dot, Eigen::VectorXd& observation) const;
 
-  const int max_episode_steps_;
+  EpisodeClock episode_;
   const double g_;
   const double max_speed_;
   const double max_torque_;
@@ -79,10 +80,6 @@ class Pendulum final : public Env, public GeneralizedState {
   Rng rng_;
   Eigen::VectorXd reset_qpos_ = Eigen::VectorXd::Zero(1);
   Eigen::VectorXd reset_qvel_ = Eigen::VectorXd::Zero(1);
-  int steps_ = 0;
-  /// True before the first Reset() and after a truncated step.
-  bool ended_ = true;
-  bool reset_once_ = false;
 };
 
 }  // namespace spotter::envs
