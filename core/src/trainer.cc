@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -188,6 +189,10 @@ struct Trainer::Impl {
   std::int64_t next_eval = 0;
   std::int64_t next_checkpoint = 0;
   double wall_before = 0.0;
+  // Seconds spent in evaluations and in writing checkpoints, over the whole run (resumes
+  // included): the summary's train_seconds is the wall time without them.
+  double eval_seconds = 0.0;
+  double checkpoint_seconds = 0.0;
   std::vector<Running> running;
   Eigen::MatrixXd obs;
   std::vector<std::string> episode_rows, eval_rows, update_rows;
@@ -283,6 +288,7 @@ void Trainer::Impl::WriteConfig() const {
 }
 
 void Trainer::Impl::Evaluate() {
+  const auto started = std::chrono::steady_clock::now();
   // Deterministic episodes without boundary, with the same seeds at every evaluation.
   const EvalStats stats = EvaluateEpisodes(*eval_env, *agent, DeriveSeed(config.seed, kEvalStream),
                                            config.eval_episodes);
@@ -297,6 +303,7 @@ void Trainer::Impl::Evaluate() {
   last_eval_mean = mean;
   last_eval_step = step;
   if (!steps_to_threshold && mean >= threshold) steps_to_threshold = step;
+  eval_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 json Trainer::Impl::StateJson() const {
@@ -332,6 +339,7 @@ void Trainer::Impl::WriteTables() const {
 }
 
 void Trainer::Impl::Checkpoint(const fs::path& where, double wall_seconds) {
+  const auto started = std::chrono::steady_clock::now();
   // Written beside its final place, then swapped in: a checkpoint is whole or absent.
   const fs::path tmp = where.parent_path() / ("." + where.filename().string() + ".tmp");
   const fs::path old = where.parent_path() / ("." + where.filename().string() + ".old");
@@ -349,6 +357,8 @@ void Trainer::Impl::Checkpoint(const fs::path& where, double wall_seconds) {
   }
   json state = StateJson();
   state["wall_seconds"] = wall_seconds;
+  state["eval_seconds"] = eval_seconds;
+  state["checkpoint_seconds"] = checkpoint_seconds;
   state["exact"] = exact;
   WriteFileAtomic(tmp / "trainer.json", state.dump(1) + "\n");
   fs::remove_all(old);
@@ -356,6 +366,8 @@ void Trainer::Impl::Checkpoint(const fs::path& where, double wall_seconds) {
   fs::rename(tmp, where);
   fs::remove_all(old);
   WriteTables();
+  checkpoint_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
@@ -378,6 +390,8 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
   next_eval = state.at("next_eval");
   next_checkpoint = state.at("next_checkpoint");
   wall_before = state.at("wall_seconds");
+  eval_seconds = state.value("eval_seconds", 0.0);
+  checkpoint_seconds = state.value("checkpoint_seconds", 0.0);
   last_eval_step = state.at("last_eval_step");
   if (!state.at("last_eval_mean").is_null())
     last_eval_mean = state.at("last_eval_mean").get<double>();
@@ -405,6 +419,12 @@ void Trainer::Impl::WriteSummary(double wall) const {
   s["steps"] = step;
   s["wall_seconds"] = wall;
   s["steps_per_second"] = wall > 0 ? step / wall : 0.0;
+  // The loop itself (acting, stepping, learning), without evaluations and checkpoint writes.
+  const double train = std::max(0.0, wall - eval_seconds - checkpoint_seconds);
+  s["train_seconds"] = train;
+  s["train_steps_per_second"] = train > 0 ? step / train : 0.0;
+  s["eval_seconds"] = eval_seconds;
+  s["checkpoint_seconds"] = checkpoint_seconds;
   s["final_eval_return"] = last_eval_mean ? json(*last_eval_mean) : json(nullptr);
   s["threshold"] = threshold;
   s["steps_to_threshold"] = steps_to_threshold ? json(*steps_to_threshold) : json(nullptr);
@@ -617,7 +637,7 @@ TrainResult Trainer::Run(const std::atomic<int>* stop, std::ostream* progress,
     const double wall = s.wall_before + elapsed();
     s.Checkpoint(s.out / "checkpoints" / "final", wall);
     s.Checkpoint(s.out / "checkpoints" / "latest", wall);
-    s.WriteSummary(wall);
+    s.WriteSummary(s.wall_before + elapsed());
     report(true);
     r.completed = true;
   }

@@ -60,6 +60,14 @@ TEST(Train, WritesTheWholeRunFolder) {
   EXPECT_TRUE(summary["steps_to_threshold"].is_null());
   EXPECT_GT(summary["wall_seconds"].get<double>(), 0.0);
   EXPECT_GT(summary["steps_per_second"].get<double>(), 0.0);
+  // The loop's own time excludes evaluations and checkpoint writes, which both happened.
+  const double wall = summary["wall_seconds"], train = summary["train_seconds"];
+  const double evals = summary["eval_seconds"], checkpoints = summary["checkpoint_seconds"];
+  EXPECT_GT(evals, 0.0);
+  EXPECT_GT(checkpoints, 0.0);
+  EXPECT_GT(train, 0.0);
+  EXPECT_NEAR(train + evals + checkpoints, wall, 1e-6);
+  EXPECT_GT(summary["train_steps_per_second"].get<double>(), summary["steps_per_second"]);
   EXPECT_TRUE(summary["final_eval_return"].is_number());
 
   // Every training episode ends with a flag, and steps grow.
