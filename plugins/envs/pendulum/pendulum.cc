@@ -55,7 +55,10 @@ ParamSchema Pendulum::Schema() {
               "angular speed the rod is clipped to after each step (also the observation bound)")
       .Range(0.001, 100)
       .Double("max_torque", 2.0, "N m", "bound of the torque action; actions are clipped to it")
-      .Range(0.001, 100);
+      .Range(0.001, 100)
+      .Choice("dynamics", "ode", {"ode", "closed-form"},
+              "ode: the rod on an ODE hinge; closed-form: Gymnasium's update equations directly "
+              "(the same numbers to ~1e-13 per step, with no physics engine)");
 }
 
 Pendulum::Pendulum(const ParamValues& values)
@@ -63,6 +66,7 @@ Pendulum::Pendulum(const ParamValues& values)
       g_(values.GetDouble("g")),
       max_speed_(values.GetDouble("max_speed")),
       max_torque_(values.GetDouble("max_torque")),
+      closed_form_(values.GetString("dynamics") == "closed-form"),
       observation_space_(Box(Eigen::Vector3d(-1, -1, -static_cast<float>(max_speed_)),
                              Eigen::Vector3d(1, 1, static_cast<float>(max_speed_)),
                              Dtype::kFloat32)),
@@ -73,6 +77,8 @@ Pendulum::Pendulum(const ParamValues& values)
                 "angle of the rod from upright in [-pi, pi), > 0 leaning toward +x", 0},
                {"pole_angular_velocity", "rad/s", "angular velocity of the rod, > 0 toward +x"}},
       names_{"hinge"} {
+  // The closed form needs no world: theta_ and theta_dot_ are the whole state.
+  if (closed_form_) return;
   ode_support::InitOde(kWho);
 
   // A world of its own, gravity along -z. ODE's default ERP (0.2) has nothing to do: every step
@@ -123,23 +129,40 @@ void Pendulum::Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observa
 }
 
 bool Pendulum::SaveState(std::string& out) const {
-  // The body's raw ODE state (not the generalized coordinates, which would round), the episode
-  // bookkeeping and the random stream.
-  StateWriter w(out, "pendulum/1");
-  ode_support::WriteBody(w, rod_);
+  // The body's raw ODE state (not the generalized coordinates, which would round), or the two
+  // doubles of the closed form, the episode bookkeeping and the random stream.
+  StateWriter w(out, closed_form_ ? "pendulum-closed-form/1" : "pendulum/1");
+  if (closed_form_) {
+    w.Put(theta_);
+    w.Put(theta_dot_);
+  } else {
+    ode_support::WriteBody(w, rod_);
+  }
   episode_.Write(w);
   w.PutRng(rng_);
   return true;
 }
 
 void Pendulum::LoadState(const std::string& in) {
-  StateReader r(in, "pendulum/1", kWho);
-  const ode_support::BodyState rod = ode_support::ReadBody(r);
+  StateReader r(in, closed_form_ ? "pendulum-closed-form/1" : "pendulum/1", kWho);
+  ode_support::BodyState rod{};
+  double theta = 0, theta_dot = 0;
+  if (closed_form_) {
+    theta = r.Get<double>();
+    theta_dot = r.Get<double>();
+  } else {
+    rod = ode_support::ReadBody(r);
+  }
   const EpisodeClock episode = episode_.Read(r);
   Rng rng;
   r.GetRng(rng);
   r.Finish();
-  ode_support::RestoreBody(rod_, rod);
+  if (closed_form_) {
+    theta_ = theta;
+    theta_dot_ = theta_dot;
+  } else {
+    ode_support::RestoreBody(rod_, rod);
+  }
   episode_ = episode;
   rng_ = rng;
 }
@@ -162,26 +185,35 @@ void Pendulum::Step(const Eigen::VectorXd& action, StepResult& result) {
   const double theta_n = NormalizeAngle(theta);
   result.reward = -(theta_n * theta_n + 0.1 * theta_dot * theta_dot + 0.001 * u * u);
 
-  // One semi-implicit step: ODE updates the angular velocity, then rotates the rod by the new
-  // velocity times dt. ODE clears the torque after dWorldStep.
-  dBodyAddTorque(rod_, 0, u, 0);
-  dWorldStep(world_, kDt);
-
-  // Gymnasium clips the new velocity before it moves the angle: where the clip acts, the angle
-  // is advanced from the old one with the clipped velocity. The rod is then placed exactly on
-  // the hinge, with the (clipped) velocity written into the body.
   double new_theta = 0, new_theta_dot = 0;
-  ReadState(new_theta, new_theta_dot);
-  if (std::abs(new_theta_dot) > max_speed_) {
+  if (closed_form_) {
+    // Gymnasium's own update: the velocity first (clipped), then the angle with the new velocity.
+    new_theta_dot =
+        theta_dot +
+        (3 * g_ / (2 * kLength) * std::sin(theta) + 3.0 / (kMass * kLength * kLength) * u) * kDt;
     new_theta_dot = std::clamp(new_theta_dot, -max_speed_, max_speed_);
     new_theta = theta + new_theta_dot * kDt;
+  } else {
+    // One semi-implicit step: ODE updates the angular velocity, then rotates the rod by the new
+    // velocity times dt. ODE clears the torque after dWorldStep.
+    dBodyAddTorque(rod_, 0, u, 0);
+    dWorldStep(world_, kDt);
+
+    // Gymnasium clips the new velocity before it moves the angle: where the clip acts, the angle
+    // is advanced from the old one with the clipped velocity. The rod is then placed exactly on
+    // the hinge, with the (clipped) velocity written into the body.
+    ReadState(new_theta, new_theta_dot);
+    if (std::abs(new_theta_dot) > max_speed_) {
+      new_theta_dot = std::clamp(new_theta_dot, -max_speed_, max_speed_);
+      new_theta = theta + new_theta_dot * kDt;
+    }
   }
   WriteState(new_theta, new_theta_dot);
 
   // Never terminated; truncated on the step count.
   result.terminated = false;
   result.truncated = episode_.Tick(false);
-  Observe(result.observation);
+  WriteObservation(new_theta, new_theta_dot, result.observation);
 }
 
 void Pendulum::Observe(Eigen::VectorXd& observation) const {
@@ -246,12 +278,22 @@ void Pendulum::SetState(const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel
 }
 
 void Pendulum::ReadState(double& theta, double& theta_dot) const {
+  if (closed_form_) {
+    theta = theta_;
+    theta_dot = theta_dot_;
+    return;
+  }
   // theta from the hinge (rod relative to the world about +y), in (-pi, pi].
   theta = dJointGetHingeAngle(hinge_);
   theta_dot = dJointGetHingeAngleRate(hinge_);
 }
 
 void Pendulum::WriteState(double theta, double theta_dot) {
+  if (closed_form_) {
+    theta_ = theta;
+    theta_dot_ = theta_dot;
+    return;
+  }
   // The rod rotated by R_y(theta) about the pivot at the origin; its centre of mass at
   // l/2 (sin theta, 0, cos theta) moves with the rotation about the pivot.
   const double s = std::sin(theta), c = std::cos(theta);

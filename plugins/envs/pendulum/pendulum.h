@@ -24,8 +24,9 @@ namespace spotter::envs {
 /// truncated at max_episode_steps.
 ///
 /// Exposes the signals "pole_angle" and "pole_angular_velocity" and the generalized state
-/// qpos = [theta], qvel = [theta_dot] ("hinge"). Each instance owns its own ODE world. Not
-/// copyable; one thread at a time.
+/// qpos = [theta], qvel = [theta_dot] ("hinge"). Each instance owns its own ODE world; with
+/// dynamics=closed-form it steps Gymnasium's equations instead and owns none. Not copyable; one
+/// thread at a time.
 class Pendulum final : public Env, public GeneralizedState {
  public:
   static ParamSchema Schema();
@@ -67,6 +68,7 @@ class Pendulum final : public Env, public GeneralizedState {
   const double g_;
   const double max_speed_;
   const double max_torque_;
+  const bool closed_form_;  ///< dynamics=closed-form: no ODE world; theta_, theta_dot_ hold it.
 
   Space observation_space_;
   Space action_space_;
@@ -76,6 +78,8 @@ class Pendulum final : public Env, public GeneralizedState {
   dWorldID world_ = nullptr;
   dBodyID rod_ = nullptr;
   dJointID hinge_ = nullptr;
+  double theta_ = 0;
+  double theta_dot_ = 0;
 
   Rng rng_;
   Eigen::VectorXd reset_qpos_ = Eigen::VectorXd::Zero(1);

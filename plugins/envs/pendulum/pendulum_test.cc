@@ -55,6 +55,9 @@ State GymStep(const State& s, double action, double& reward) {
 
 // ---- Helpers ------------------------------------------------------------------------------------
 
+/// Both ways of stepping the rod; every physics test that can runs on each.
+const std::vector<std::string> kDynamics = {"ode", "closed-form"};
+
 const spotter::Registry& TheRegistry() {
   static const auto* registry = [] {
     auto* r = new spotter::Registry();
@@ -135,13 +138,23 @@ TEST(Pendulum, DescribesItselfLikeGymnasium) {
 
 TEST(Pendulum, SchemaDeclaresEveryParameter) {
   const auto& schema = TheRegistry().Find(PluginKind::kEnv, "pendulum").schema;
-  const std::vector<std::string> keys = {"max_episode_steps", "g", "max_speed", "max_torque"};
+  const std::vector<std::string> keys = {"max_episode_steps", "g", "max_speed", "max_torque",
+                                         "dynamics"};
   ASSERT_EQ(schema.specs().size(), keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
     EXPECT_EQ(schema.specs()[i].key, keys[i]);
     EXPECT_FALSE(schema.specs()[i].doc.empty());
-    EXPECT_TRUE(schema.specs()[i].min && schema.specs()[i].max) << keys[i];
+    if (keys[i] != "dynamics") {
+      EXPECT_TRUE(schema.specs()[i].min && schema.specs()[i].max) << keys[i];
+    }
   }
+  EXPECT_EQ(schema.Find("dynamics")->choices, (std::vector<std::string>{"ode", "closed-form"}));
+  EXPECT_EQ(schema.Defaults().GetString("dynamics"), "ode");
+  ExpectThrowWith<spotter::ParamError>(
+      [] {
+        Make({{"dynamics", "rk4"}});
+      },
+      {"dynamics", "ode", "closed-form"});
   EXPECT_EQ(schema.Find("g")->unit, "m/s^2");
   EXPECT_EQ(schema.Find("max_speed")->unit, "rad/s");
   EXPECT_EQ(schema.Find("max_torque")->unit, "N m");
@@ -168,8 +181,8 @@ TEST(Pendulum, SchemaDeclaresEveryParameter) {
 // |theta_dot| 1.6e-13 rad/s, |reward| 4.9e-13, with 2 clipped steps (what one dWorldStep adds per
 // step is the solve's rounding, about 1e-15, and the swing amplifies it). The bounds, 1e-10, are
 // far below anything physical and well above rounding.
-TEST(Pendulum, TrajectoryMatchesGymnasiumEquations) {
-  auto env = Make();
+void ExpectTrajectoryMatchesGymnasium(const std::string& dynamics) {
+  auto env = Make({{"dynamics", dynamics}});
   Eigen::VectorXd obs;
   StepResult result;
   env->Reset(1, obs);
@@ -193,12 +206,20 @@ TEST(Pendulum, TrajectoryMatchesGymnasiumEquations) {
   char text[160];
   std::snprintf(text, sizeof text, "theta %.3g rad, theta_dot %.3g rad/s, reward %.3g", max_theta,
                 max_theta_dot, max_reward);
-  RecordProperty("ode_vs_gymnasium", text);
-  std::printf("ODE vs Gymnasium over 100 steps: %s (%d clipped steps)\n", text, clipped);
+  testing::Test::RecordProperty(dynamics + "_vs_gymnasium", text);
+  std::printf("%s vs Gymnasium over 100 steps: %s (%d clipped steps)\n", dynamics.c_str(), text,
+              clipped);
   EXPECT_GT(clipped, 0) << "the sequence must exercise the speed clip";
   EXPECT_LT(max_theta, 1e-10) << text;
   EXPECT_LT(max_theta_dot, 1e-10) << text;
   EXPECT_LT(max_reward, 1e-10) << text;
+}
+
+TEST(Pendulum, TrajectoryMatchesGymnasiumEquations) {
+  for (const std::string& dynamics : kDynamics) {
+    SCOPED_TRACE(dynamics);
+    ExpectTrajectoryMatchesGymnasium(dynamics);
+  }
 }
 
 // Gravity makes a rod leaning toward theta > 0 fall further that way; a positive torque speeds
@@ -463,62 +484,104 @@ TEST(Pendulum, RestoringActionsMoveTheSignals) {
 }
 
 TEST(Pendulum, SameSeedAndActionsGiveBitIdenticalTrajectories) {
-  auto a = Make(), b = Make();
-  Eigen::VectorXd oa, ob, action;
-  StepResult ra, rb;
-  a->Reset(77, oa);
-  b->Reset(77, ob);
-  spotter::Rng rng(1);
-  for (int t = 0; t < 500; ++t) {
-    spotter::SampleInto(a->action_space(), rng, action);
-    a->Step(action, ra);
-    b->Step(action, rb);
-    ASSERT_EQ(ra.observation, rb.observation) << t;
-    ASSERT_EQ(ra.reward, rb.reward) << t;
-    ASSERT_EQ(Read(*a).theta_dot, Read(*b).theta_dot);
-    if (ra.truncated) {
-      a->Reset(std::nullopt, oa);
-      b->Reset(std::nullopt, ob);
-      ASSERT_EQ(oa, ob);
+  for (const std::string& dynamics : kDynamics) {
+    SCOPED_TRACE(dynamics);
+    auto a = Make({{"dynamics", dynamics}}), b = Make({{"dynamics", dynamics}});
+    Eigen::VectorXd oa, ob, action;
+    StepResult ra, rb;
+    a->Reset(77, oa);
+    b->Reset(77, ob);
+    spotter::Rng rng(1);
+    for (int t = 0; t < 500; ++t) {
+      spotter::SampleInto(a->action_space(), rng, action);
+      a->Step(action, ra);
+      b->Step(action, rb);
+      ASSERT_EQ(ra.observation, rb.observation) << t;
+      ASSERT_EQ(ra.reward, rb.reward) << t;
+      ASSERT_EQ(Read(*a).theta_dot, Read(*b).theta_dot);
+      if (ra.truncated) {
+        a->Reset(std::nullopt, oa);
+        b->Reset(std::nullopt, ob);
+        ASSERT_EQ(oa, ob);
+      }
     }
   }
 }
 
 TEST(Pendulum, LoadStateRestoresTheSavedStateBitForBit) {
-  spotter::Rng rng(5);
-  auto a = Make();
-  Eigen::VectorXd o, action;
-  StepResult ra, rb;
-  a->Reset(5, o);
-  for (int point = 0; point < 60; ++point) {
-    for (int t = 0, n = 1 + static_cast<int>(rng.UniformInt(30)); t < n; ++t) {
-      spotter::SampleInto(a->action_space(), rng, action);
-      a->Step(action, ra);
-      if (ra.truncated) a->Reset(std::nullopt, o);
-    }
-    std::string saved, again, sa, sb;
-    ASSERT_TRUE(a->SaveState(saved));
-    auto b = Make();
-    b->Reset(1, o);
-    b->LoadState(saved);
-    ASSERT_TRUE(b->SaveState(again));
-    ASSERT_TRUE(again == saved) << "SaveState() after LoadState() differs at point " << point;
-    for (int t = 0; t < 30; ++t) {
-      spotter::SampleInto(a->action_space(), rng, action);
-      a->Step(action, ra);
-      b->Step(action, rb);
-      ASSERT_EQ(ra.observation, rb.observation);
-      ASSERT_EQ(ra.reward, rb.reward);
-      a->SaveState(sa);
-      b->SaveState(sb);
-      ASSERT_TRUE(sa == sb) << "the restored env diverged " << t << " steps after point " << point;
-      if (ra.truncated) {
-        a->Reset(std::nullopt, o);
-        break;
+  for (const std::string& dynamics : kDynamics) {
+    SCOPED_TRACE(dynamics);
+    spotter::Rng rng(5);
+    auto a = Make({{"dynamics", dynamics}});
+    Eigen::VectorXd o, action;
+    StepResult ra, rb;
+    a->Reset(5, o);
+    for (int point = 0; point < 60; ++point) {
+      for (int t = 0, n = 1 + static_cast<int>(rng.UniformInt(30)); t < n; ++t) {
+        spotter::SampleInto(a->action_space(), rng, action);
+        a->Step(action, ra);
+        if (ra.truncated) a->Reset(std::nullopt, o);
+      }
+      std::string saved, again, sa, sb;
+      ASSERT_TRUE(a->SaveState(saved));
+      auto b = Make({{"dynamics", dynamics}});
+      b->Reset(1, o);
+      b->LoadState(saved);
+      ASSERT_TRUE(b->SaveState(again));
+      ASSERT_TRUE(again == saved) << "SaveState() after LoadState() differs at point " << point;
+      for (int t = 0; t < 30; ++t) {
+        spotter::SampleInto(a->action_space(), rng, action);
+        a->Step(action, ra);
+        b->Step(action, rb);
+        ASSERT_EQ(ra.observation, rb.observation);
+        ASSERT_EQ(ra.reward, rb.reward);
+        a->SaveState(sa);
+        b->SaveState(sb);
+        ASSERT_TRUE(sa == sb) << "the restored env diverged " << t << " steps after point "
+                              << point;
+        if (ra.truncated) {
+          a->Reset(std::nullopt, o);
+          break;
+        }
       }
     }
+    ExpectThrowWith<spotter::Error>([&] { a->LoadState("garbage"); }, {"env 'pendulum'"});
   }
-  ExpectThrowWith<spotter::Error>([&] { a->LoadState("garbage"); }, {"env 'pendulum'"});
+}
+
+// The two dynamics agree along whole episodes of random actions, and a saved state of one is
+// refused by the other with a message that says what it is.
+TEST(Pendulum, OdeAndClosedFormAgree) {
+  auto ode = Make({{"dynamics", "ode"}}), closed = Make({{"dynamics", "closed-form"}});
+  Eigen::VectorXd oa, ob, action;
+  StepResult ra, rb;
+  ode->Reset(9, oa);
+  closed->Reset(9, ob);
+  EXPECT_EQ(oa, ob);
+  spotter::Rng rng(3);
+  double worst = 0;
+  for (int t = 0; t < 400; ++t) {
+    spotter::SampleInto(ode->action_space(), rng, action);
+    ode->Step(action, ra);
+    closed->Step(action, rb);
+    worst = std::max({worst, AngleDiff(Read(*ode).theta, Read(*closed).theta),
+                      std::abs(Read(*ode).theta_dot - Read(*closed).theta_dot),
+                      std::abs(ra.reward - rb.reward)});
+    ASSERT_EQ(ra.truncated, rb.truncated);
+    if (ra.truncated) {
+      // Each starts the next episode from its own (equal) stream, then both continue from the
+      // same state so that the comparison is per episode, not an accumulated chaos measure.
+      ode->Reset(std::nullopt, oa);
+      closed->Reset(std::nullopt, ob);
+      ASSERT_EQ(oa, ob);
+    }
+  }
+  std::printf("ode vs closed-form, 2 episodes: largest difference %.3g\n", worst);
+  EXPECT_LT(worst, 1e-9);
+  std::string saved;
+  ASSERT_TRUE(ode->SaveState(saved));
+  ExpectThrowWith<spotter::Error>([&] { closed->LoadState(saved); },
+                                  {"env 'pendulum'", "not a 'pendulum-closed-form/1' state"});
 }
 
 }  // namespace
