@@ -1,0 +1,318 @@
+#include "planar_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "spotter/error.h"
+#include "spotter/format.h"
+
+namespace spotter::ode_support {
+namespace {
+
+/// MuJoCo's rotation about +y by `pitch` applied to an x-z vector.
+Vec2 Rotate(double pitch, Vec2 v) {
+  const double c = std::cos(pitch), s = std::sin(pitch);
+  return {v.x * c + v.z * s, -v.x * s + v.z * c};
+}
+
+/// omega (about +y) x d, for d in the x-z plane.
+Vec2 Cross(double omega, Vec2 d) { return {omega * d.z, -omega * d.x}; }
+
+Vec2 Add(Vec2 a, Vec2 b) { return {a.x + b.x, a.z + b.z}; }
+Vec2 Sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.z - b.z}; }
+
+/// The pitch about MuJoCo's +y of an ODE body turned about ODE's z only.
+double BodyPitch(dBodyID body) {
+  const dReal* r = dBodyGetRotation(body);
+  return -std::atan2(r[4], r[0]);
+}
+
+/// The ODE stop parameters that reproduce MuJoCo's limit impedance (see LimitSoftness).
+void SetSoftStop(dJointID joint, bool slider, double h, const LimitSoftness& soft, double inertia) {
+  const double d = soft.dmax;
+  const double k = 1.0 / (soft.dmax * soft.dmax * soft.timeconst * soft.timeconst);
+  const double erp = h * h * k * d;
+  const double cfm = h * (1 - d) / (d * inertia);
+  if (slider) {
+    dJointSetSliderParam(joint, dParamStopERP, erp);
+    dJointSetSliderParam(joint, dParamStopCFM, cfm);
+    dJointSetSliderParam(joint, dParamBounce, 0);
+  } else {
+    dJointSetHingeParam(joint, dParamStopERP, erp);
+    dJointSetHingeParam(joint, dParamStopCFM, cfm);
+    dJointSetHingeParam(joint, dParamBounce, 0);
+  }
+}
+
+}  // namespace
+
+PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
+    : who_(std::move(who)), spec_(spec) {
+  // The spec: a root first, parents before children, real capsules, limits ODE can hold.
+  const auto& links = spec_.links;
+  SPOTTER_THROW_UNLESS(!links.empty() && links[0].parent == -1, Error,
+                       who_ + ": a model needs a root link first (parent -1)");
+  SPOTTER_THROW_UNLESS(spec_.h > 0, Error, who_ + ": the ODE step must be positive");
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const LinkSpec& l = links[i];
+    const double length = std::hypot(l.to.x - l.from.x, l.to.z - l.from.z);
+    SPOTTER_THROW_UNLESS(l.radius > 0 && length > 0 && l.density > 0, Error,
+                         who_ + ": link '" + l.name +
+                             "' needs a positive radius, length and "
+                             "density");
+    if (i == 0) continue;
+    SPOTTER_THROW_UNLESS(l.parent >= 0 && l.parent < static_cast<int>(i), Error,
+                         who_ + ": link '" + l.name + "' must name an earlier link as parent");
+    SPOTTER_THROW_UNLESS(l.axis == 1 || l.axis == -1, Error,
+                         who_ + ": link '" + l.name + "' needs axis +1 or -1");
+    SPOTTER_THROW_UNLESS(l.lower <= l.upper && (std::isinf(l.lower) || l.lower >= -M_PI) &&
+                             (std::isinf(l.upper) || l.upper <= M_PI),
+                         Error, who_ + ": link '" + l.name + "' has a limit outside [-pi, pi]");
+    SPOTTER_THROW_UNLESS(l.damping >= 0 && l.armature >= 0, Error,
+                         who_ + ": link '" + l.name + "' needs non-negative damping and armature");
+  }
+  root_dofs_ = spec_.root == RootType::kSliderX ? 1 : 3;
+  nq_ = root_dofs_ + static_cast<int>(links.size()) - 1;
+  InitOde(who_);
+
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, spec_.gravity.x, spec_.gravity.z, 0);
+  contact_group_ = dJointGroupCreate(0);
+
+  // Bodies at qpos0, identity orientation, centre of mass at the capsule centre. The capsule's
+  // mass is built along the body's z and turned onto the link's direction in the plane.
+  double total_mass = 0;
+  std::vector<double> mass(links.size()), inertia(links.size());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const LinkSpec& l = links[i];
+    Link link;
+    const double dx = l.to.x - l.from.x, dz = l.to.z - l.from.z;
+    const double length = std::hypot(dx, dz);
+    link.centre0 = {(l.from.x + l.to.x) / 2, (l.from.z + l.to.z) / 2};
+    dMatrix3 r;
+    dRFromZAxis(r, dx, dz, 0);
+    dMass m;
+    dMassSetCapsule(&m, l.density, 3, l.radius, length);
+    dMassRotate(&m, r);
+    link.body = dBodyCreate(world_);
+    dBodySetMass(link.body, &m);
+    dBodySetPosition(link.body, link.centre0.x, link.centre0.z, 0);
+    mass[i] = m.mass;
+    // The inertia about the plane's normal (ODE z), the transverse one.
+    inertia[i] = m.I[2 * 4 + 2];
+    total_mass += m.mass;
+    if (l.collides) {
+      link.geom = dCreateCapsule(nullptr, l.radius, length);
+      dGeomSetBody(link.geom, link.body);
+      dGeomSetOffsetRotation(link.geom, r);
+    }
+    links_.push_back(link);
+  }
+
+  // The root joint.
+  if (spec_.root == RootType::kSliderX) {
+    root_joint_ = dJointCreateSlider(world_, nullptr);
+    dJointAttach(root_joint_, links_[0].body, nullptr);
+    dJointSetSliderAxis(root_joint_, 1, 0, 0);
+    if (std::isfinite(spec_.slider_lower))
+      dJointSetSliderParam(root_joint_, dParamLoStop, spec_.slider_lower);
+    if (std::isfinite(spec_.slider_upper))
+      dJointSetSliderParam(root_joint_, dParamHiStop, spec_.slider_upper);
+    SetSoftStop(root_joint_, true, spec_.h, spec_.limits, total_mass);
+    dJointSetFeedback(root_joint_, &slider_feedback_);
+  } else {
+    root_joint_ = dJointCreatePlane2D(world_, nullptr);
+    dJointAttach(root_joint_, links_[0].body, nullptr);
+  }
+
+  // The hinges, child as body1, axis MuJoCo (0, s, 0) = ODE (0, 0, -s).
+  for (std::size_t i = 1; i < links.size(); ++i) {
+    const LinkSpec& l = links[i];
+    Link& link = links_[i];
+    const dBodyID parent = links_[l.parent].body;
+    link.hinge = dJointCreateHinge(world_, nullptr);
+    dJointAttach(link.hinge, link.body, parent);
+    dJointSetHingeAnchor(link.hinge, l.anchor.x, l.anchor.z, 0);
+    dJointSetHingeAxis(link.hinge, 0, 0, -l.axis);
+    if (std::isfinite(l.lower)) dJointSetHingeParam(link.hinge, dParamLoStop, l.lower);
+    if (std::isfinite(l.upper)) dJointSetHingeParam(link.hinge, dParamHiStop, l.upper);
+    const Vec2 arm = Sub(link.centre0, l.anchor);
+    const double about_anchor = inertia[i] + mass[i] * (arm.x * arm.x + arm.z * arm.z);
+    SetSoftStop(link.hinge, false, spec_.h, spec_.limits, about_anchor + l.armature);
+    if (l.armature > 0) {
+      link.motor = dJointCreateAMotor(world_, nullptr);
+      dJointAttach(link.motor, link.body, parent);
+      dJointSetAMotorMode(link.motor, dAMotorUser);
+      dJointSetAMotorNumAxes(link.motor, 1);
+      dJointSetAMotorAxis(link.motor, 0, 1, 0, 0, -l.axis);
+      dJointSetAMotorParam(link.motor, dParamFMax, dInfinity);
+      dJointSetAMotorParam(link.motor, dParamCFM, spec_.h / l.armature);
+    }
+  }
+
+  // The contact pairs: every colliding link with the floor, and non-adjacent colliding links
+  // with each other when the model allows it; friction is the max of the two geoms.
+  const ContactSpec& c = spec_.contacts;
+  if (c.floor) {
+    floor_ = dCreatePlane(nullptr, 0, 1, 0, c.floor_height);
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      if (links[i].collides)
+        pairs_.push_back({links_[i].geom, floor_, std::max(links[i].friction, c.floor_friction)});
+    }
+  }
+  if (c.self_collision) {
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      for (std::size_t j = i + 1; j < links.size(); ++j) {
+        if (!links[i].collides || !links[j].collides) continue;
+        if (links[j].parent == static_cast<int>(i) || links[i].parent == static_cast<int>(j))
+          continue;
+        pairs_.push_back(
+            {links_[i].geom, links_[j].geom, std::max(links[i].friction, links[j].friction)});
+      }
+    }
+  }
+}
+
+PlanarModel::~PlanarModel() {
+  for (const Link& link : links_) {
+    if (link.geom != nullptr) dGeomDestroy(link.geom);
+  }
+  if (floor_ != nullptr) dGeomDestroy(floor_);
+  if (contact_group_ != nullptr) dJointGroupDestroy(contact_group_);
+  // Destroys the bodies and joints with it.
+  if (world_ != nullptr) dWorldDestroy(world_);
+}
+
+void PlanarModel::GetState(double* qpos, double* qvel) const {
+  const dBodyID root = links_[0].body;
+  const dReal* p = dBodyGetPosition(root);
+  const dReal* v = dBodyGetLinearVel(root);
+  const Vec2 c0 = links_[0].centre0;
+  qpos[0] = p[0] - c0.x;
+  qvel[0] = v[0];
+  if (spec_.root == RootType::kPlanar) {
+    qpos[1] = p[1] - c0.z + spec_.root_z_ref;
+    qvel[1] = v[1];
+    qpos[2] = BodyPitch(root);
+    qvel[2] = -dBodyGetAngularVel(root)[2];
+  }
+  for (std::size_t i = 1; i < links_.size(); ++i) {
+    const int k = root_dofs_ + static_cast<int>(i) - 1;
+    qpos[k] = dJointGetHingeAngle(links_[i].hinge);
+    qvel[k] = dJointGetHingeAngleRate(links_[i].hinge);
+  }
+}
+
+void PlanarModel::SetState(const double* qpos, const double* qvel) {
+  // Forward kinematics in MuJoCo's x-z plane: each link's centre, pitch, velocity and rate.
+  const std::size_t n = links_.size();
+  std::vector<Vec2> centre(n), velocity(n);
+  std::vector<double> pitch(n), rate(n);
+  const Vec2 c0 = links_[0].centre0;
+  if (spec_.root == RootType::kSliderX) {
+    centre[0] = {c0.x + qpos[0], c0.z};
+    velocity[0] = {qvel[0], 0};
+    pitch[0] = 0;
+    rate[0] = 0;
+  } else {
+    centre[0] = {c0.x + qpos[0], c0.z + qpos[1] - spec_.root_z_ref};
+    velocity[0] = {qvel[0], qvel[1]};
+    pitch[0] = qpos[2];
+    rate[0] = qvel[2];
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    const LinkSpec& l = spec_.links[i];
+    const int p = l.parent;
+    const int k = root_dofs_ + static_cast<int>(i) - 1;
+    pitch[i] = pitch[p] + l.axis * qpos[k];
+    rate[i] = rate[p] + l.axis * qvel[k];
+    const Vec2 anchor = Add(centre[p], Rotate(pitch[p], Sub(l.anchor, links_[p].centre0)));
+    const Vec2 anchor_velocity = Add(velocity[p], Cross(rate[p], Sub(anchor, centre[p])));
+    centre[i] = Add(anchor, Rotate(pitch[i], Sub(links_[i].centre0, l.anchor)));
+    velocity[i] = Add(anchor_velocity, Cross(rate[i], Sub(centre[i], anchor)));
+  }
+  // Into ODE's frame: (x, z) -> (x, z, 0), a pitch phi -> a turn by -phi about z.
+  for (std::size_t i = 0; i < n; ++i) {
+    const dBodyID b = links_[i].body;
+    dBodySetPosition(b, centre[i].x, centre[i].z, 0);
+    const dQuaternion q = {std::cos(-pitch[i] / 2), 0, 0, std::sin(-pitch[i] / 2)};
+    dBodySetQuaternion(b, q);
+    dBodySetLinearVel(b, velocity[i].x, velocity[i].z, 0);
+    dBodySetAngularVel(b, 0, 0, -rate[i]);
+    dBodySetForce(b, 0, 0, 0);
+    dBodySetTorque(b, 0, 0, 0);
+  }
+}
+
+void PlanarModel::Step(const double* force) {
+  // Actuation and damping, explicit for this step.
+  if (spec_.root == RootType::kSliderX) {
+    const dBodyID root = links_[0].body;
+    const double f = force[0] - spec_.slider_damping * dBodyGetLinearVel(root)[0];
+    if (f != 0) dBodyAddForce(root, f, 0, 0);
+  }
+  for (std::size_t i = 1; i < links_.size(); ++i) {
+    const Link& link = links_[i];
+    const double qdot = dJointGetHingeAngleRate(link.hinge);
+    const double torque = force[root_dofs_ + i - 1] - spec_.links[i].damping * qdot;
+    if (torque != 0) dJointAddHingeTorque(link.hinge, torque);
+    // The armature motor holds the current joint speed against a compliance of h / armature.
+    if (link.motor != nullptr) dJointSetAMotorParam(link.motor, dParamVel, qdot);
+  }
+
+  // Contacts of this step.
+  last_contacts_ = 0;
+  constexpr int kMaxPoints = 4;
+  dContactGeom points[kMaxPoints];
+  for (const Pair& pair : pairs_) {
+    const int count = dCollide(pair.a, pair.b, kMaxPoints, points, sizeof(dContactGeom));
+    for (int k = 0; k < count; ++k) {
+      dContact contact{};
+      contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      contact.surface.mu = pair.mu;
+      contact.surface.soft_erp = spec_.contacts.erp;
+      contact.surface.soft_cfm = spec_.contacts.cfm;
+      contact.geom = points[k];
+      const dJointID j = dJointCreateContact(world_, contact_group_, &contact);
+      dJointAttach(j, dGeomGetBody(points[k].g1), dGeomGetBody(points[k].g2));
+      ++last_contacts_;
+    }
+  }
+  bool stop_engaged = false;
+  if (spec_.root == RootType::kSliderX) {
+    const double x = dJointGetSliderPosition(root_joint_);
+    stop_engaged = x <= spec_.slider_lower || x >= spec_.slider_upper;
+  }
+  dWorldStep(world_, spec_.h);
+  dJointGroupEmpty(contact_group_);
+  slider_limit_force_ = stop_engaged ? slider_feedback_.f1[0] : 0.0;
+}
+
+void PlanarModel::LinkPose(int i, double& x, double& z, double& pitch) const {
+  const dReal* p = dBodyGetPosition(links_[i].body);
+  x = p[0];
+  z = p[1];
+  pitch = BodyPitch(links_[i].body);
+}
+
+Vec2 PlanarModel::LinkPoint(int i, Vec2 point) const {
+  double x = 0, z = 0, pitch = 0;
+  LinkPose(i, x, z, pitch);
+  return Add({x, z}, Rotate(pitch, Sub(point, links_[i].centre0)));
+}
+
+void PlanarModel::Write(StateWriter& w) const {
+  for (const Link& link : links_) WriteBody(w, link.body);
+}
+
+std::vector<BodyState> PlanarModel::Read(StateReader& r) const {
+  std::vector<BodyState> out(links_.size());
+  for (auto& s : out) s = ReadBody(r);
+  return out;
+}
+
+void PlanarModel::Restore(const std::vector<BodyState>& saved) {
+  for (std::size_t i = 0; i < links_.size(); ++i) RestoreBody(links_[i].body, saved[i]);
+}
+
+}  // namespace spotter::ode_support
