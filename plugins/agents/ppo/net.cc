@@ -1,5 +1,6 @@
 #include "net.h"
 
+#include "gemm.h"
 #include "kernels.h"
 
 #include <Eigen/QR>
@@ -78,58 +79,140 @@ void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float
   InitializeMlp(layout.critic, 1.0, rng, params);
 }
 
+void PackWeights(const Mlp& mlp, const float* params, std::vector<float>& packed) {
+  std::size_t size = 0;
+  for (const Linear& l : mlp.layers) size += std::size_t(l.in) * std::size_t(l.out);
+  packed.resize(size);
+  float* out = packed.data();
+  for (const Linear& l : mlp.layers) {
+    // (out x in) row-major to column-major (Eigen's transposing copy).
+    Eigen::Map<Eigen::MatrixXf>(out, l.out, l.in) =
+        Eigen::Map<const RowMatrixXf>(params + l.weight, l.out, l.in);
+    out += std::size_t(l.in) * l.out;
+  }
+}
+
+namespace {
+
+/// Below this many outputs a layer runs as dot products on torch's layout (DotRows).
+constexpr int kNarrow = 8;
+
+}  // namespace
+
 void MlpForward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eigen::MatrixXf>& x,
-                MlpTrace& trace) {
+                MlpTrace& trace, const float* packed) {
+  if (packed == nullptr) {
+    PackWeights(mlp, params, trace.packed);
+    packed = trace.packed.data();
+  }
   const std::size_t hidden = mlp.layers.size() - 1;
   trace.hidden.resize(hidden);
+  const Eigen::Index cols = x.cols();
+  const float* in = x.data();
+  long ld_in = static_cast<long>(x.outerStride());
   for (std::size_t i = 0; i <= hidden; ++i) {
     const Linear& l = mlp.layers[i];
-    const Eigen::Map<const RowMatrixXf> w(params + l.weight, l.out, l.in);
-    const Eigen::Map<const Eigen::VectorXf> b(params + l.bias, l.out);
     Eigen::MatrixXf& z = i < hidden ? trace.hidden[i] : trace.output;
-    // z = W h (a BLAS sgemm through Eigen).
-    if (i == 0) {
-      z.noalias() = w * x;
+    z.resize(l.out, cols);
+    const float* bias = params + l.bias;
+    if (l.out < kNarrow) {
+      // A head: dot products along the input on the row-major weight.
+      DotRows(l.out, cols, l.in, params + l.weight, in, ld_in, bias, z.data(), l.out);
+      if (i < hidden && mlp.activation == Activation::kRelu) {
+        z = z.cwiseMax(0.0f);
+      } else if (i < hidden) {
+        const Eigen::VectorXf zero = Eigen::VectorXf::Zero(l.out);
+        BiasTanh(z.data(), zero.data(), z.rows(), z.cols());
+      }
     } else {
-      z.noalias() = w * trace.hidden[i - 1];
+      // z = W h + b as a blocked product; relu fused, tanh (with the bias) after it.
+      const bool tanh = i < hidden && mlp.activation == Activation::kTanh;
+      GemmArgs g;
+      g.m = l.out;
+      g.n = cols;
+      g.k = l.in;
+      g.a = packed;
+      g.lda = l.out;
+      g.b = in;
+      g.b_row = 1;
+      g.b_col = ld_in;
+      g.c = z.data();
+      g.ldc = l.out;
+      g.bias = tanh ? nullptr : bias;
+      g.relu = i < hidden && mlp.activation == Activation::kRelu;
+      Gemm(g);
+      if (tanh) BiasTanh(z.data(), bias, z.rows(), z.cols());
     }
-    // The bias and the activation in one pass (kernels.h); the head is linear.
-    if (i == hidden) {
-      z.colwise() += b;
-    } else if (mlp.activation == Activation::kTanh) {
-      BiasTanh(z.data(), b.data(), z.rows(), z.cols());
-    } else {
-      BiasRelu(z.data(), b.data(), z.rows(), z.cols());
-    }
+    packed += std::size_t(l.in) * l.out;
+    in = z.data();
+    ld_in = l.out;
   }
 }
 
 void MlpBackward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eigen::MatrixXf>& x,
                  const MlpTrace& trace, Eigen::MatrixXf& d_output, float* grads,
                  std::vector<Eigen::MatrixXf>& scratch) {
-  scratch.resize(2);
+  scratch.resize(3);
+  const Eigen::Index cols = x.cols();
   Eigen::MatrixXf* delta = &d_output;  // d loss / d z of the current layer, (out x B)
   for (std::size_t i = mlp.layers.size(); i-- > 0;) {
     const Linear& l = mlp.layers[i];
-    // dW = delta h_in^T, db = sum of delta over the batch.
-    Eigen::Map<RowMatrixXf> dw(grads + l.weight, l.out, l.in);
-    if (i == 0) {
-      dw.noalias() = *delta * x.transpose();
+    const float* h_in = i == 0 ? x.data() : trace.hidden[i - 1].data();
+    const long ld_in = i == 0 ? static_cast<long>(x.outerStride()) : l.in;
+    // dW = delta h_in^T, a sum over the batch: written as dW^T = h_in delta^T (torch's row-major
+    // dW) when the input is the wider side, else column-major and transposed into place.
+    GemmArgs g;
+    g.k = cols;
+    if (l.in >= l.out) {
+      g.m = l.in;
+      g.n = l.out;
+      g.a = h_in;
+      g.lda = ld_in;
+      g.b = delta->data();
+      g.b_row = l.out;
+      g.b_col = 1;
+      g.c = grads + l.weight;
+      g.ldc = l.in;
+      Gemm(g);
     } else {
-      dw.noalias() = *delta * trace.hidden[i - 1].transpose();
+      Eigen::MatrixXf& dw = scratch[2];
+      dw.resize(l.out, l.in);
+      g.m = l.out;
+      g.n = l.in;
+      g.a = delta->data();
+      g.lda = l.out;
+      g.b = h_in;
+      g.b_row = ld_in;
+      g.b_col = 1;
+      g.c = dw.data();
+      g.ldc = l.out;
+      Gemm(g);
+      Eigen::Map<RowMatrixXf>(grads + l.weight, l.out, l.in) = dw;
     }
-    Eigen::Map<Eigen::VectorXf>(grads + l.bias, l.out) = delta->rowwise().sum();
+    // db = sum of delta over the batch.
+    RowSums(l.out, cols, delta->data(), l.out, grads + l.bias);
     if (i == 0) break;
-    // delta_in = (W^T delta) * act'(z_in): tanh' = 1 - h^2, relu' = [h > 0].
-    const Eigen::Map<const RowMatrixXf> w(params + l.weight, l.out, l.in);
-    Eigen::MatrixXf& next = scratch[i % 2];
-    next.noalias() = w.transpose() * *delta;
+    // delta_in = (W^T delta) * act'(z_in): relu' = [h > 0] (fused), tanh' = 1 - h^2.
     const Eigen::MatrixXf& h = trace.hidden[i - 1];
-    if (mlp.activation == Activation::kTanh) {
-      TanhBackward(next.data(), h.data(), next.size());
-    } else {
-      ReluBackward(next.data(), h.data(), next.size());
+    Eigen::MatrixXf& next = scratch[i % 2];
+    next.resize(l.in, cols);
+    GemmArgs d;
+    d.m = l.in;
+    d.n = cols;
+    d.k = l.out;
+    d.a = params + l.weight;  // W^T column-major is W row-major
+    d.lda = l.in;
+    d.b = delta->data();
+    d.b_row = 1;
+    d.b_col = l.out;
+    d.c = next.data();
+    d.ldc = l.in;
+    if (mlp.activation == Activation::kRelu) {
+      d.mask = h.data();
+      d.ldm = l.in;
     }
+    Gemm(d);
+    if (mlp.activation == Activation::kTanh) TanhBackward(next.data(), h.data(), next.size());
     delta = &next;
   }
 }

@@ -61,11 +61,17 @@ void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float
 struct MlpTrace {
   std::vector<Eigen::MatrixXf> hidden;  ///< Post-activation outputs of the hidden layers.
   Eigen::MatrixXf output;               ///< The head's output, (outputs x B).
+  std::vector<float> packed;            ///< Weights packed by MlpForward when not given.
 };
 
-/// Forward pass of `mlp` on the columns of `x`.
+/// The weights of `mlp` copied column-major (each (out x in) weight transposed from torch's
+/// row-major storage), one layer after the other: the forward pass reads W by columns.
+void PackWeights(const Mlp& mlp, const float* params, std::vector<float>& packed);
+
+/// Forward pass of `mlp` on the columns of `x` (gemm.h's kernels). `packed` is PackWeights() of
+/// the same parameters, or nullptr to pack them here (into trace.packed).
 void MlpForward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eigen::MatrixXf>& x,
-                MlpTrace& trace);
+                MlpTrace& trace, const float* packed = nullptr);
 
 /// Backward pass: from d loss / d output (clobbered) to the weight and bias gradients, written
 /// (not accumulated) into `grads` at the layers' offsets. `scratch` is reused between calls.

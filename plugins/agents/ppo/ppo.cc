@@ -62,6 +62,8 @@ ParamSchema Ppo::Schema() {
       .Range(0, 100)
       .Double("max_grad_norm", 0.5, "", "global gradient norm clip (0: no clipping)")
       .Range(0, 1e6)
+      .Double("adam_eps", 1e-5, "", "Adam's epsilon (CleanRL's 1e-5; torch's default 1e-8)")
+      .Range(0, 1)
       .Double("target_kl", 0.0, "",
               "stop the update when a minibatch's approx_kl exceeds it (0: off)")
       .Range(0, 100)
@@ -90,6 +92,7 @@ Ppo::Ppo(const ParamValues& values)
       loss_{values.GetDouble("clip_coef"), values.GetBool("clip_vloss"),
             values.GetDouble("ent_coef"), values.GetDouble("vf_coef"), values.GetBool("norm_adv")},
       max_grad_norm_(values.GetDouble("max_grad_norm")),
+      adam_eps_(values.GetDouble("adam_eps")),
       target_kl_(values.GetDouble("target_kl")),
       norm_obs_(values.GetBool("norm_obs")),
       norm_reward_(values.GetBool("norm_reward")),
@@ -150,6 +153,7 @@ void Ppo::Initialize(const AgentSetup& setup) {
   net_ = std::make_unique<ppo::TorchNet>(layout_);
   ppo::InitializeNet(layout_, init_log_std_, rng_, net_->params());
   adam_.Reset(layout_.size);
+  adam_.eps = adam_eps_;
 
   // num_updates = total_steps / (num_envs * num_steps), as CleanRL.
   const std::int64_t batch = std::int64_t{num_steps_} * num_envs_;
@@ -165,6 +169,8 @@ void Ppo::Initialize(const AgentSetup& setup) {
   for (Eigen::VectorXf* v :
        {&rollout_.logprobs, &rollout_.values, &rollout_.rewards, &rollout_.next_values})
     *v = Eigen::VectorXf::Zero(n);
+  rollout_.bootstrap_obs = Eigen::MatrixXf::Zero(obs_size_, n);
+  actor_packed_valid_ = false;
   rollout_.terminated.assign(n, 0);
   rollout_.truncated.assign(n, 0);
   rollout_.step = 0;
@@ -186,19 +192,26 @@ void Ppo::Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
           ppo::NormalizeEntry(observations(i, j), obs_rms_.mean[i], obs_rms_.var[i], kClip));
 }
 
-void Ppo::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values) {
+void Ppo::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values,
+                  ppo::MlpTrace* critic_trace) {
   if (!eigen_backend_) {
     net_->Forward(x, actor ? &actor_out_ : nullptr, values ? &values_ : nullptr);
     return;
   }
-  // Eigen over the torch tensor's memory: the same weights, without torch's per-op overhead.
+  // gemm.h's kernels over the torch tensor's memory: the same weights, without torch's per-op
+  // overhead. The actor's weights stay packed between the steps of a rollout.
   if (actor) {
-    ppo::MlpForward(layout_.actor, net_->params(), x, actor_trace_);
+    if (!actor_packed_valid_) {
+      ppo::PackWeights(layout_.actor, net_->params(), actor_packed_);
+      actor_packed_valid_ = true;
+    }
+    ppo::MlpForward(layout_.actor, net_->params(), x, actor_trace_, actor_packed_.data());
     actor_out_ = actor_trace_.output;
   }
   if (values) {
-    ppo::MlpForward(layout_.critic, net_->params(), x, critic_trace_);
-    values_ = critic_trace_.output.row(0).transpose();
+    ppo::MlpTrace& trace = critic_trace != nullptr ? *critic_trace : critic_trace_;
+    ppo::MlpForward(layout_.critic, net_->params(), x, trace);
+    values_ = trace.output.row(0).transpose();
   }
 }
 
@@ -280,12 +293,11 @@ void Ppo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
   const Eigen::Index first = Eigen::Index{rollout_.step} * num_envs_;
   auto x = rollout_.obs.middleCols(first, num_envs_);
   Normalize(observations, x);
-  Forward(x, true, true);
+  Forward(x, true, false);  // V(s_t) waits for Update(), for the whole rollout at once
   for (Eigen::Index j = 0; j < cols; ++j) {
     const Eigen::Index i = first + j;
     rollout_.logprobs[i] =
         static_cast<float>(ChooseAction(j, false, rollout_.actions.col(i), actions.col(j)));
-    rollout_.values[i] = values_[j];
   }
   rollout_.proposed = actions;
   rollout_.pending = true;
@@ -319,8 +331,6 @@ bool Ppo::Observe(const TransitionBatch& batch) {
     return_rms_.Update(discounted_return_.transpose());
   }
   const double scale = norm_reward_ ? 1.0 / std::sqrt(return_rms_.var[0] + 1e-8) : 1.0;
-  std::vector<Eigen::Index>& bootstrap = bootstrap_;  // columns whose V(s'_t) is needed now
-  bootstrap.clear();
   for (Eigen::Index e = 0; e < e_count; ++e) {
     const Eigen::Index i = first + e;
     const bool terminated = batch.terminated[e], truncated = batch.truncated[e];
@@ -331,19 +341,11 @@ bool Ppo::Observe(const TransitionBatch& batch) {
     rollout_.next_values[i] = 0.0f;
     if (terminated || truncated) discounted_return_[e] = 0.0;
     // A truncated episode bootstraps from its final observation; at the last step of the
-    // rollout every unfinished episode bootstraps from the observation it continues from.
-    if (!terminated && (truncated || t == num_steps_ - 1)) bootstrap.push_back(e);
-  }
-  if (!bootstrap.empty()) {
-    Eigen::MatrixXd& next = next_obs_;
-    next.resize(obs_size_, Eigen::Index(bootstrap.size()));
-    for (std::size_t k = 0; k < bootstrap.size(); ++k)
-      next.col(Eigen::Index(k)) = batch.next_observations.col(bootstrap[k]);
-    x_.resize(obs_size_, next.cols());
-    Normalize(next, x_);
-    Forward(x_, false, true);
-    for (std::size_t k = 0; k < bootstrap.size(); ++k)
-      rollout_.next_values[first + bootstrap[k]] = values_[Eigen::Index(k)];
+    // rollout every unfinished episode bootstraps from the observation it continues from. It is
+    // normalized now, with the statistics of this step; Update() computes its value.
+    if (!terminated && (truncated || t == num_steps_ - 1)) {
+      Normalize(batch.next_observations.col(e), rollout_.bootstrap_obs.col(i));
+    }
   }
   rollout_.pending = false;
   ++rollout_.step;
@@ -356,6 +358,24 @@ std::vector<Metric> Ppo::Update() {
   const int n = num_steps_ * num_envs_;
   Rollout& r = rollout_;
 
+  // V(s_t) of the whole rollout in one pass (the weights have not changed since it was acted).
+  Forward(r.obs, false, true, &rollout_trace_);
+  r.values = values_;
+  // V(s'_t) from outside the rollout: the truncated steps and the last step's unfinished ones.
+  std::vector<Eigen::Index>& bootstrap = bootstrap_;
+  bootstrap.clear();
+  for (int i = 0; i < n; ++i) {
+    const bool last = i >= n - num_envs_;
+    if (!r.terminated[i] && (r.truncated[i] || last)) bootstrap.push_back(i);
+  }
+  if (!bootstrap.empty()) {
+    x_.resize(obs_size_, Eigen::Index(bootstrap.size()));
+    for (std::size_t k = 0; k < bootstrap.size(); ++k)
+      x_.col(Eigen::Index(k)) = r.bootstrap_obs.col(bootstrap[k]);
+    Forward(x_, false, true);
+    for (std::size_t k = 0; k < bootstrap.size(); ++k)
+      r.next_values[bootstrap[k]] = values_[Eigen::Index(k)];
+  }
   // V(s'_t) inside an episode is the value of the next step's observation, V(s_{t+1}).
   for (int i = 0; i + num_envs_ < n; ++i) {
     if (!r.terminated[i] && !r.truncated[i]) r.next_values[i] = r.values[i + num_envs_];
@@ -404,8 +424,8 @@ std::vector<Metric> Ppo::Update() {
       // and its gradient, by hand (eigen) or by autograd (torch).
       last = eigen_backend_ ? eigen_.Compute(layout_, net_->params(), mb, loss_, net_->grads())
                             : net_->Gradient(mb, loss_);
-      // Global gradient-norm clipping: g *= min(1, max_grad_norm / (|g| + 1e-6)).
-      ppo::ClipGradNorm(net_->grads(), layout_.size, max_grad_norm_);
+      // Global gradient-norm clipping: g *= min(1, max_grad_norm / (|g| + 1e-6)) (off at 0).
+      if (max_grad_norm_ > 0) ppo::ClipGradNorm(net_->grads(), layout_.size, max_grad_norm_);
       // Adam (Kingma & Ba 2015) on the one flat parameter tensor.
       adam_.Step(net_->params(), net_->grads(), lr);
       clipfrac_sum += last.clipfrac;
@@ -415,6 +435,8 @@ std::vector<Metric> Ppo::Update() {
       stop = target_kl_ > 0 && last.approx_kl > target_kl_;
     }
   }
+
+  actor_packed_valid_ = false;  // the weights changed
 
   // Explained variance of the rollout's values: 1 - Var(R - V) / Var(R) (0 if Var(R) = 0).
   const Eigen::ArrayXd ret = returns.cast<double>().array(), val = r.values.cast<double>().array();
@@ -467,6 +489,7 @@ void Ppo::Save(const std::filesystem::path& dir) const {
   w.Put(r.pending);
   for (const auto* m : {&r.obs, &r.actions}) w.PutMatrix(*m);
   for (const auto* v : {&r.logprobs, &r.values, &r.rewards, &r.next_values}) w.PutMatrix(*v);
+  w.PutMatrix(r.bootstrap_obs);
   w.PutArray(r.terminated.data(), r.terminated.size());
   w.PutArray(r.truncated.data(), r.truncated.size());
   w.PutMatrix(r.proposed);
@@ -533,6 +556,7 @@ void Ppo::Load(const std::filesystem::path& dir) {
   rd.GetMatrix(r.obs, obs_size_, n);
   rd.GetMatrix(r.actions, rollout_.actions.rows(), n);
   for (auto* v : {&r.logprobs, &r.values, &r.rewards, &r.next_values}) rd.GetMatrix(*v, n, 1);
+  rd.GetMatrix(r.bootstrap_obs, obs_size_, n);
   r.terminated.resize(n);
   r.truncated.resize(n);
   rd.GetArray(r.terminated.data(), r.terminated.size());
@@ -548,6 +572,7 @@ void Ppo::Load(const std::filesystem::path& dir) {
   rng_.set_state(rng_state);
   update_ = update;
   rollout_ = std::move(r);
+  actor_packed_valid_ = false;
 }
 
 }  // namespace spotter::agents

@@ -52,9 +52,13 @@ class Ppo final : public Agent {
     Eigen::MatrixXf obs;          ///< Normalized observations acted on, (features x N).
     Eigen::MatrixXf actions;      ///< Action indices (1 x N) or *unclipped* Gaussian samples.
     Eigen::VectorXf logprobs;     ///< log pi(a|s) of the stored actions.
-    Eigen::VectorXf values;       ///< V(s_t).
+    Eigen::VectorXf values;       ///< V(s_t), computed for the whole rollout by Update().
     Eigen::VectorXf rewards;      ///< Training rewards, scaled when norm_reward.
-    Eigen::VectorXf next_values;  ///< V(s'_t) where Observe() computed it (see Update()).
+    Eigen::VectorXf next_values;  ///< V(s'_t) (see Update()).
+    /// The normalized observation to bootstrap from, for the steps that need V(s'_t) from
+    /// outside the rollout (a truncation, or the rollout's last step); its V is computed by
+    /// Update(), with the same weights the rollout acted with.
+    Eigen::MatrixXf bootstrap_obs;
     std::vector<std::uint8_t> terminated, truncated;
     int step = 0;              ///< Steps stored, 0..num_steps.
     bool pending = false;      ///< A training Act() filled slot `step`, awaiting Observe().
@@ -65,8 +69,10 @@ class Ppo final : public Agent {
   /// Observation normalization (frozen: no statistics update) into float columns.
   void Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                  Eigen::Ref<Eigen::MatrixXf> out) const;
-  /// Actor outputs into actor_out_ and/or values into values_, with the chosen backend.
-  void Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values);
+  /// Actor outputs into actor_out_ and/or values into values_, with the chosen backend; the
+  /// critic's activations go to `critic_trace` (critic_trace_ unless given).
+  void Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values,
+               ppo::MlpTrace* critic_trace = nullptr);
   /// Writes the action of column `j` of actor_out_ into `action`; stores the sample (index or
   /// unclipped value) in `stored` and returns its log-probability (0 when deterministic).
   double ChooseAction(Eigen::Index j, bool deterministic, Eigen::Ref<Eigen::VectorXf> stored,
@@ -83,6 +89,7 @@ class Ppo final : public Agent {
   const double gae_lambda_;
   const ppo::LossConfig loss_;
   const double max_grad_norm_;
+  const double adam_eps_;
   const double target_kl_;
   const bool norm_obs_;
   const bool norm_reward_;
@@ -111,9 +118,11 @@ class Ppo final : public Agent {
 
   // Work space.
   ppo::MlpTrace actor_trace_, critic_trace_;
+  ppo::MlpTrace rollout_trace_;      ///< The critic on the whole rollout (kept: it is large).
+  std::vector<float> actor_packed_;  ///< PackWeights() of the actor, for acting.
+  bool actor_packed_valid_ = false;  ///< False once the weights change.
   Eigen::MatrixXf actor_out_, x_;
   Eigen::VectorXf values_, stored_;
-  Eigen::MatrixXd next_obs_;
   std::vector<Eigen::Index> bootstrap_;
   ppo::Minibatch minibatch_;
 };

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -10,6 +12,7 @@
 
 #include "adam.h"
 #include "gae.h"
+#include "gemm.h"
 #include "loss.h"
 #include "net.h"
 #include "spotter/registry.h"
@@ -241,6 +244,137 @@ TEST(Adam, MatchesTorchAdamAndClipGradNorm) {
   }
   const Eigen::Map<const Eigen::VectorXf> theirs(p.data_ptr<float>(), n);
   EXPECT_LT((mine - theirs).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// ---- the blocked kernels (gemm.h) --------------------------------------------------------------
+
+/// The instruction-set variants this CPU can run.
+std::vector<std::pair<std::string, void (*)(const agents::ppo::GemmArgs&)>> GemmVariants() {
+  std::vector<std::pair<std::string, void (*)(const agents::ppo::GemmArgs&)>> v = {
+      {"generic", agents::ppo::generic::Gemm}};
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    v.emplace_back("avx2", agents::ppo::avx2::Gemm);
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+    v.emplace_back("avx512", agents::ppo::avx512::Gemm);
+#endif
+  return v;
+}
+
+TEST(Gemm, EveryVariantMatchesADoubleReferenceOnOddShapes) {
+  Rng rng(5);
+  for (const auto& [name, gemm] : GemmVariants()) {
+    for (long m : {1L, 3L, 8L, 17L, 40L, 64L, 70L}) {
+      for (long n : {1L, 4L, 7L, 13L}) {
+        for (long k : {1L, 3L, 64L}) {
+          for (int flags = 0; flags < 8; ++flags) {  // bias, relu or mask, accumulate
+            const bool bias = flags & 1, relu = (flags & 2) && !(flags & 4), mask = flags & 6,
+                       acc = flags & 4;
+            // Padded strides, and B read with swapped strides in half the cases.
+            const long lda = m + 2, ldc = m + 1, b_row = (flags & 1) ? 1 : n + 3,
+                       b_col = (flags & 1) ? k + 2 : 1;
+            std::vector<float> a(std::size_t(lda * k)), b(std::size_t((k + 3) * (n + 3))),
+                bb(static_cast<std::size_t>(m)), c(static_cast<std::size_t>(ldc * n)),
+                h(static_cast<std::size_t>(ldc * n));
+            for (auto* v : {&a, &b, &bb, &c, &h})
+              for (float& x : *v) x = float(rng.Normal());
+            const std::vector<float> c0 = c;
+            agents::ppo::GemmArgs g;
+            g.m = m, g.n = n, g.k = k, g.a = a.data(), g.lda = lda, g.b = b.data();
+            g.b_row = b_row, g.b_col = b_col, g.c = c.data(), g.ldc = ldc;
+            g.bias = bias ? bb.data() : nullptr, g.relu = relu, g.accumulate = acc;
+            g.mask = mask ? h.data() : nullptr, g.ldm = ldc;
+            gemm(g);
+            for (long col = 0; col < n; ++col) {
+              for (long r = 0; r < m; ++r) {
+                double s = bias ? bb[std::size_t(r)] : 0.0;
+                for (long p = 0; p < k; ++p)
+                  s += double(a[std::size_t(r + p * lda)]) *
+                       double(b[std::size_t(p * b_row + col * b_col)]);
+                if (relu) s = std::max(s, 0.0);
+                if (mask && !(h[std::size_t(r + col * ldc)] > 0)) s = 0.0;
+                if (acc) s += c0[std::size_t(r + col * ldc)];
+                ASSERT_NEAR(c[std::size_t(r + col * ldc)], s, 2e-5 * (1.0 + k))
+                    << name << " m " << m << " n " << n << " k " << k << " flags " << flags;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Gemm, DotRowsAndRowSumsMatchADoubleReference) {
+  Rng rng(6);
+  for (long m : {1L, 3L}) {
+    for (long k : {3L, 16L, 64L, 70L}) {
+      const long n = 9, ldx = k + 1;
+      std::vector<float> w(static_cast<std::size_t>(m * k)), x(static_cast<std::size_t>(ldx * n)),
+          b(static_cast<std::size_t>(m)), out(static_cast<std::size_t>((m + 1) * n)),
+          sums(static_cast<std::size_t>(k));
+      for (auto* v : {&w, &x, &b})
+        for (float& e : *v) e = float(rng.Normal());
+      agents::ppo::DotRows(m, n, k, w.data(), x.data(), ldx, b.data(), out.data(), m + 1);
+      for (long c = 0; c < n; ++c) {
+        for (long r = 0; r < m; ++r) {
+          double s = b[std::size_t(r)];
+          for (long p = 0; p < k; ++p)
+            s += double(w[std::size_t(r * k + p)]) * double(x[std::size_t(p + c * ldx)]);
+          EXPECT_NEAR(out[std::size_t(r + c * (m + 1))], s, 1e-4) << m << " " << k;
+        }
+      }
+      agents::ppo::RowSums(k, n, x.data(), ldx, sums.data());
+      for (long r = 0; r < k; ++r) {
+        double s = 0;
+        for (long c = 0; c < n; ++c) s += x[std::size_t(r + c * ldx)];
+        EXPECT_NEAR(sums[std::size_t(r)], s, 1e-4);
+      }
+    }
+  }
+}
+
+TEST(Gemm, AColumnGetsTheSameBitsAloneAsInsideABatch) {
+  // Deferring V(s_t) of a rollout to one batched pass relies on it: a column's outputs do not
+  // depend on the batch around it.
+  for (const Activation activation : {Activation::kRelu, Activation::kTanh}) {
+    const NetLayout layout = agents::ppo::MakeNetLayout(3, 1, false, {64, 64}, activation);
+    agents::ppo::TorchNet net(layout);
+    Rng rng(8);
+    agents::ppo::InitializeNet(layout, 0.0, rng, net.params());
+    Eigen::MatrixXf x(3, 37);
+    for (int i = 0; i < x.size(); ++i) x.data()[i] = float(rng.Normal());
+    agents::ppo::MlpTrace batch, single;
+    agents::ppo::MlpForward(layout.critic, net.params(), x, batch);
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      agents::ppo::MlpForward(layout.critic, net.params(), x.col(c), single);
+      ASSERT_EQ(single.output(0, 0), batch.output(0, c)) << c;
+    }
+  }
+}
+
+TEST(Gemm, TheMinibatchGradientIsTheSameBitsEveryTime) {
+  const NetLayout layout = agents::ppo::MakeNetLayout(3, 1, false, {64, 64}, Activation::kRelu);
+  agents::ppo::TorchNet net(layout);
+  Rng rng(9);
+  agents::ppo::InitializeNet(layout, 0.69, rng, net.params());
+  for (std::int64_t i = 0; i < layout.size; ++i) net.params()[i] += float(rng.Normal(0, 0.05));
+  const auto mb = RandomMinibatch(layout, net, 256, rng);
+  agents::ppo::LossConfig config;
+  config.clip_vloss = false;
+  config.ent_coef = 0.0;
+  agents::ppo::EigenGradient first, second;
+  Eigen::VectorXf g1(layout.size), g2(layout.size);
+  first.Compute(layout, net.params(), mb, config, g1.data());
+  second.Compute(layout, net.params(), mb, config, g2.data());
+  first.Compute(layout, net.params(), mb, config, g1.data());  // with reused work matrices
+  EXPECT_EQ(0, std::memcmp(g1.data(), g2.data(), sizeof(float) * std::size_t(layout.size)));
+  // And the torch backend agrees on this shape (the race config's networks).
+  net.Gradient(mb, config);
+  const Eigen::Map<const Eigen::VectorXf> torch_grad(net.grads(), layout.size);
+  EXPECT_LT((g1 - torch_grad).cwiseAbs().maxCoeff(),
+            1e-5 * std::max(1.0f, torch_grad.cwiseAbs().maxCoeff()));
 }
 
 // ---- the agent, through the plugin -------------------------------------------------------------

@@ -23,19 +23,26 @@ struct RunningMeanStd {
     count = 1e-4;
   }
 
-  /// Merges a batch whose columns are samples.
+  /// Merges a batch whose columns are samples. Allocation-free (it runs at every step).
   void Update(const Eigen::Ref<const Eigen::MatrixXd>& batch) {
     const double n = static_cast<double>(batch.cols());
     if (n == 0) return;
-    const Eigen::VectorXd batch_mean = batch.rowwise().mean();
-    const Eigen::VectorXd batch_var =
-        (batch.colwise() - batch_mean).array().square().rowwise().sum().matrix() / n;
-    const Eigen::VectorXd delta = batch_mean - mean;
     const double total = count + n;
-    mean += delta * (n / total);
-    const Eigen::ArrayXd m2 =
-        var.array() * count + batch_var.array() * n + delta.array().square() * (count * n / total);
-    var = (m2 / total).matrix();
+    for (Eigen::Index i = 0; i < batch.rows(); ++i) {
+      double sum = 0.0;
+      for (Eigen::Index j = 0; j < batch.cols(); ++j) sum += batch(i, j);
+      const double batch_mean = sum / n;
+      double squares = 0.0;
+      for (Eigen::Index j = 0; j < batch.cols(); ++j) {
+        const double d = batch(i, j) - batch_mean;
+        squares += d * d;
+      }
+      const double batch_var = squares / n;
+      const double delta = batch_mean - mean[i];
+      mean[i] += delta * (n / total);
+      const double m2 = var[i] * count + batch_var * n + delta * delta * (count * n / total);
+      var[i] = m2 / total;
+    }
     count = total;
   }
 };

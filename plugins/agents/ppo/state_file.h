@@ -100,7 +100,7 @@ class Reader {
 };
 
 inline constexpr const char* kStateMagic = "spotter-ppo-state\n";
-inline constexpr std::uint32_t kStateVersion = 1;
+inline constexpr std::uint32_t kStateVersion = 2;  // 2: the rollout's bootstrap observations
 
 /// The file content for `payload`: magic line, version, checksum, payload.
 inline std::string FrameState(const std::string& payload) {

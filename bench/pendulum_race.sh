@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The pendulum race (issue 8): PPO on Pendulum-v1 with RLtools' benchmark settings
+# (configs/ppo/pendulum-race.yaml: 4 envs x 1024 steps, 75 iterations = 307,200 env steps,
+# minibatch 256, 2 epochs), against RLtools' 0.62 s on one core (return -172 +- 114).
+#
+# Five seeds, one process at a time, on one core (taskset, when there is one) with one BLAS and
+# OpenMP thread. Per seed it prints:
+#   train s     wall seconds of the training loop itself (acting, env steps, updates): the run's
+#               wall_seconds minus its eval_seconds and the seconds of checkpoints written inside
+#               the loop (none with this config), so without process start, plugin loading, the
+#               final evaluation and the final checkpoints
+#   process s   wall seconds of the whole `spotter train` process, for honesty
+#   steps/s     env steps per second of the training loop
+#   return      the final evaluation: mean +- std of the task return over 1000 deterministic
+#               episodes (from the run's eval.csv)
+# then the medians and the ratio of the median training time to RLtools' 0.62 s. It also prints
+# the machine's load average before and after: wall times on a busy machine are not comparable.
+# Prints figures, asserts none.
+#
+#   bench/pendulum_race.sh [BUILD_DIR] [extra spotter train options...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+shift || true
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+pin=()
+if command -v taskset >/dev/null 2>&1 && taskset -c 0 true 2>/dev/null; then pin=(taskset -c 0); fi
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+config=configs/ppo/pendulum-race.yaml
+echo "pendulum race: $config, seeds 1-5, ${pin[*]:-no taskset}, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%-5s %9s %10s %10s %22s\n' seed "train s" "process s" "steps/s" "return (1000 episodes)"
+rows=()
+for seed in 1 2 3 4 5; do
+  run="$out/seed$seed"
+  start=$(date +%s.%N)
+  "${pin[@]}" "$build/bin/spotter" train --config "$config" --seed "$seed" --out "$run" "$@" \
+    >"$out/seed$seed.log" 2>&1 || { cat "$out/seed$seed.log" >&2; exit 1; }
+  end=$(date +%s.%N)
+  row=$(python3 - "$run" "$start" "$end" <<'EOF'
+import csv, json, sys
+run, start, end = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+s = json.load(open(run + "/summary.json"))
+# Checkpoints inside the loop happen only at evaluations before the last step; this config
+# evaluates once, at the end, so the loop's time is the wall time without the evaluation.
+train = s["wall_seconds"] - s.get("eval_seconds", 0.0)
+last = list(csv.DictReader(open(run + "/eval.csv")))[-1]
+print(train, end - start, s["steps"] / train, float(last["mean_return"]), float(last["std_return"]),
+      int(last["episodes"]))
+EOF
+  )
+  rows+=("$row")
+  read -r train process rate mean std episodes <<<"$row"
+  printf '%-5s %9.3f %10.3f %10.0f %13.1f +- %5.1f%s\n' "$seed" "$train" "$process" "$rate" \
+    "$mean" "$std" "$([ "$episodes" = 1000 ] || echo " ($episodes episodes)")"
+done
+python3 - "${rows[@]}" <<'EOF'
+import statistics, sys
+rows = [list(map(float, r.split())) for r in sys.argv[1:]]
+med = [statistics.median(c) for c in zip(*rows)]
+print("%-5s %9.3f %10.3f %10.0f %13.1f +- %5.1f" % ("median", med[0], med[1], med[2], med[3], med[4]))
+print("median training time / RLtools' 0.62 s = %.2f (%s); median return %.1f (RLtools -172)"
+      % (med[0] / 0.62, "faster" if med[0] < 0.62 else "slower", med[3]))
+EOF
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -1,0 +1,61 @@
+# PPO on Pendulum-v1 with the settings of RLtools' PPO pendulum benchmark (Eschmann et al.,
+# "RLtools: A Fast, Portable Deep Reinforcement Learning Library for Continuous Control", the
+# PPO Pendulum-v1 row: 0.62 s of wall time on one core, return -172 +- 114), so that Spotter's
+# time can be compared with it (bench/pendulum_race.sh runs it for five seeds).
+#
+# Where each setting comes from (the values as issue 8 states the benchmark; the PPO pendulum
+# config of RLtools' zoo, rl/zoo/ppo/pendulum_v1, has GAMMA 0.95 and 74 loop steps instead):
+#   num_envs 4, num_steps 1024            RLtools: N_ENVIRONMENTS 4, ON_POLICY_RUNNER_STEPS_PER_ENV 1024
+#   steps 307200 = 75 x 4 x 1024          RLtools: 75 loop steps (iterations) of 4096 env steps
+#   num_minibatches 16 (4096 / 256)       RLtools: BATCH_SIZE 256
+#   update_epochs 2                       RLtools: N_EPOCHS 2
+#   gamma 0.9, gae_lambda 0.95            RLtools: GAMMA 0.9, LAMBDA 0.95
+#   clip_coef 0.2                         RLtools: EPSILON_CLIP 0.2
+#   ent_coef 0                            RLtools: ACTION_ENTROPY_COEFFICIENT 0
+#   init_log_std 0.693147 = ln 2          RLtools: INITIAL_ACTION_STD 2.0 (learned, state-independent)
+#   norm_obs true                         RLtools: NORMALIZE_OBSERVATIONS true
+#   norm_adv true                         RLtools: NORMALIZE_ADVANTAGE true (its default)
+#   hidden_sizes 64,64, relu              RLtools: ACTOR/CRITIC_HIDDEN_DIM 64, 3 layers, RELU
+#   learning_rate 1e-3, anneal_lr false   RLtools: Adam, alpha 1e-3, constant
+#   adam_eps 1e-7                         RLtools: Adam with TensorFlow's defaults (epsilon 1e-7)
+#   clip_vloss false, max_grad_norm 0     RLtools: a plain squared-error value loss, no gradient clipping
+#   norm_reward false                     RLtools: no reward scaling
+#   vf_coef 0.5                           RLtools trains the critic with its own Adam; with a
+#                                         per-element Adam and no gradient clipping the
+#                                         coefficient changes almost nothing (only against eps)
+#   eval: one evaluation at the end, 1000 deterministic episodes (the benchmark's 1000 episodes);
+#   the run's summary.json keeps its seconds apart (eval_seconds), and bench/pendulum_race.sh
+#   reports the training time without them.
+# Where Spotter still differs: the observation statistics update at every step (Gymnasium's
+# NormalizeObservation; RLtools fixes them after one warm-up rollout), CleanRL's orthogonal
+# initialization, advantages normalized per minibatch, and actions in torque units: RLtools'
+# pendulum scales a [-1, 1] action by max_torque 2, so its std 2.0 is 4 N m here (ln 4 for
+# init_log_std made no difference over seeds 1 to 5: median -183.5 against -184.4).
+description: PPO on pendulum with RLtools' benchmark settings (4 envs x 1024 steps, 75 iterations, minibatch 256, 2 epochs)
+env: pendulum
+agent: ppo
+steps: 307200
+eval-every: 307200
+eval-episodes: 1000
+threads: 1
+set:
+  agent.num_envs: 4
+  agent.num_steps: 1024
+  agent.update_epochs: 2
+  agent.num_minibatches: 16
+  agent.learning_rate: 1e-3
+  agent.anneal_lr: false
+  agent.gamma: 0.9
+  agent.gae_lambda: 0.95
+  agent.clip_coef: 0.2
+  agent.clip_vloss: false
+  agent.ent_coef: 0
+  agent.vf_coef: 0.5
+  agent.max_grad_norm: 0
+  agent.adam_eps: 1e-7
+  agent.norm_adv: true
+  agent.norm_obs: true
+  agent.norm_reward: false
+  agent.init_log_std: 0.6931471805599453
+  agent.hidden_sizes: "64,64"
+  agent.activation: relu
