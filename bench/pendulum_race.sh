@@ -6,15 +6,18 @@
 # Five seeds, one process at a time, on one core (taskset, when there is one) with one BLAS and
 # OpenMP thread. Per seed it prints:
 #   train s     wall seconds of the training loop itself (acting, env steps, updates): the run's
-#               wall_seconds minus its eval_seconds and the seconds of checkpoints written inside
-#               the loop (none with this config), so without process start, plugin loading, the
-#               final evaluation and the final checkpoints
+#               train_seconds (summary.json), which is its wall time without evaluations and
+#               checkpoint writes, so also without process start and plugin loading
 #   process s   wall seconds of the whole `spotter train` process, for honesty
 #   steps/s     env steps per second of the training loop
 #   return      the final evaluation: mean +- std of the task return over 1000 deterministic
 #               episodes (from the run's eval.csv)
 # then the medians and the ratio of the median training time to RLtools' 0.62 s. It also prints
 # the machine's load average before and after: wall times on a busy machine are not comparable.
+#
+# It races twice: with the pendulum's closed-form dynamics (Gymnasium's equations, as RLtools
+# steps them), then on ODE (the plugin's default; about 0.25 s more of env stepping). Set
+# RACE_DYNAMICS="closed-form" (or "ode") to run one of them.
 # Prints figures, asserts none.
 #
 #   bench/pendulum_race.sh [BUILD_DIR] [extra spotter train options...]
@@ -28,22 +31,23 @@ if command -v taskset >/dev/null 2>&1 && taskset -c 0 true 2>/dev/null; then pin
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 config=configs/ppo/pendulum-race.yaml
-echo "pendulum race: $config, seeds 1-5, ${pin[*]:-no taskset}, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+race() {
+local dynamics=$1
+shift
+echo "pendulum race: $config, env.dynamics=$dynamics, seeds 1-5, ${pin[*]:-no taskset}, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '%-5s %9s %10s %10s %22s\n' seed "train s" "process s" "steps/s" "return (1000 episodes)"
 rows=()
 for seed in 1 2 3 4 5; do
-  run="$out/seed$seed"
+  run="$out/$dynamics-seed$seed"
   start=$(date +%s.%N)
-  "${pin[@]}" "$build/bin/spotter" train --config "$config" --seed "$seed" --out "$run" "$@" \
-    >"$out/seed$seed.log" 2>&1 || { cat "$out/seed$seed.log" >&2; exit 1; }
+  "${pin[@]}" "$build/bin/spotter" train --config "$config" --seed "$seed" --out "$run" \
+    --set env.dynamics="$dynamics" "$@" >"$run.log" 2>&1 || { cat "$run.log" >&2; exit 1; }
   end=$(date +%s.%N)
   row=$(python3 - "$run" "$start" "$end" <<'EOF'
 import csv, json, sys
 run, start, end = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 s = json.load(open(run + "/summary.json"))
-# Checkpoints inside the loop happen only at evaluations before the last step; this config
-# evaluates once, at the end, so the loop's time is the wall time without the evaluation.
-train = s["wall_seconds"] - s.get("eval_seconds", 0.0)
+train = s["train_seconds"]
 last = list(csv.DictReader(open(run + "/eval.csv")))[-1]
 print(train, end - start, s["steps"] / train, float(last["mean_return"]), float(last["std_return"]),
       int(last["episodes"]))
@@ -63,3 +67,7 @@ print("median training time / RLtools' 0.62 s = %.2f (%s); median return %.1f (R
       % (med[0] / 0.62, "faster" if med[0] < 0.62 else "slower", med[3]))
 EOF
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+}
+for dynamics in ${RACE_DYNAMICS:-closed-form ode}; do
+  race "$dynamics" "$@"
+done
