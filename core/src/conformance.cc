@@ -619,15 +619,30 @@ PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
                 std::string(side > 0 ? "up" : "down"));
 }
 
+/// A rig with a contact on either side: moving up first, then down (a one-sided band, such as a
+/// height floor, is reached only from one side). Skips only when neither side reaches one.
+PairRig RigAnySide(const Pairing& p, std::uint64_t seed) {
+  try {
+    return Rig(p, seed, +1);
+  } catch (const Skipped&) {
+    try {
+      return Rig(p, seed, -1);
+    } catch (const Skipped& e) {
+      throw Skipped(std::string(e.what()) + ", and up");
+    }
+  }
+}
+
 void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
   int contacts = 0;
   for (int side : {+1, -1}) {
     PairRig rig;
     try {
       rig = Rig(p, 20, side);
-    } catch (const Skipped&) {
-      if (side == -1 && contacts > 0) continue;  // one-sided boundaries
-      throw;
+    } catch (const Skipped& e) {
+      // One-sided boundaries: a contact on one side is enough.
+      if (side == +1 || contacts > 0) continue;
+      throw Skipped(std::string(e.what()) + ", and up");
     }
     Expect(rig.contact.penalty <= 0,
            "penalty " + FormatDouble(rig.contact.penalty) + " is positive");
@@ -652,7 +667,7 @@ void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
 void PairPenaltyNeverReachesTheTaskReward(const Registry&, const Pairing& p) {
   // The guarded step's reward must be what the env alone gives for the executed action from the
   // intervened state: replay it on a twin restored from a saved state.
-  PairRig rig = Rig(p, 21, +1);
+  PairRig rig = RigAnySide(p, 21);
   std::string saved;
   if (!rig.env->SaveState(saved)) throw Skipped("the env cannot save its state for the replay");
   auto twin = MakeEnv(*p.env);
@@ -677,14 +692,16 @@ void PairPenaltyNeverReachesTheTaskReward(const Registry&, const Pairing& p) {
 }
 
 void PairExecutedActionIsInSpace(const Registry&, const Pairing& p) {
+  int contacts = 0;
   for (int side : {+1, -1}) {
     PairRig rig;
     try {
       rig = Rig(p, 22, side);
-    } catch (const Skipped&) {
-      if (side == -1) continue;
-      throw;
+    } catch (const Skipped& e) {
+      if (side == +1 || contacts > 0) continue;
+      throw Skipped(std::string(e.what()) + ", and up");
     }
+    ++contacts;
     Rng rng(3);
     for (int t = 0; t < 5; ++t) {
       Eigen::VectorXd action;
@@ -699,7 +716,7 @@ void PairExecutedActionIsInSpace(const Registry&, const Pairing& p) {
 }
 
 void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
-  PairRig rig = Rig(p, 23, +1);
+  PairRig rig = RigAnySide(p, 23);
   const unsigned effects = rig.intervention->effects();
   Eigen::VectorXd action, qpos, qvel;
   Rng rng(4);
