@@ -40,8 +40,12 @@ json ValueToJson(const ParamValue& v) {
       return std::get<bool>(v);
     case 1:
       return std::get<std::int64_t>(v);
-    case 2:
-      return std::get<double>(v);
+    case 2: {
+      // JSON has no infinity (nlohmann writes null): an open bound is kept as its text, which
+      // the parameter parser reads back.
+      const double d = std::get<double>(v);
+      return std::isfinite(d) ? json(d) : json(FormatDouble(d));
+    }
     default:
       return std::get<std::string>(v);
   }

@@ -308,14 +308,41 @@ INSTANTIATE_TEST_SUITE_P(
                  "parameter 'activation' = 'sigmoid' is not allowed; choices: tanh, relu"}));
 
 TEST(Train, TheShippedConfigsRun) {
-  for (const char* config : {"configs/ppo/cartpole.yaml", "configs/paper/cartpole.yaml"}) {
-    const auto out = RunDir("shipped");
-    const auto o =
-        Spotter(std::string("train --config '") + SPOTTER_SOURCE_DIR + "/" + config +
-                "' --steps 2048 --eval-every 1024 --eval-episodes 2 --out '" + out.string() + "'");
-    EXPECT_EQ(o.code, 0) << config << ": " << o.err;
-    EXPECT_TRUE(fs::exists(out / "summary.json")) << config;
+  // Every config in configs/ppo and configs/paper, shortened.
+  int configs = 0;
+  for (const char* folder : {"configs/ppo", "configs/paper"}) {
+    for (const auto& file : fs::directory_iterator(fs::path(SPOTTER_SOURCE_DIR) / folder)) {
+      if (file.path().extension() != ".yaml") continue;
+      const auto out = RunDir("shipped");
+      const auto o = Spotter("train --config '" + file.path().string() +
+                             "' --steps 2048 --eval-every 1024 --eval-episodes 2 --out '" +
+                             out.string() + "'");
+      EXPECT_EQ(o.code, 0) << file.path() << ": " << o.err;
+      EXPECT_TRUE(fs::exists(out / "summary.json")) << file.path();
+      ++configs;
+    }
   }
+  EXPECT_GE(configs, 10);
+}
+
+TEST(Train, AnOpenBoundResumes) {
+  // hopper's healthy_z_high and the band's high are infinite: config.json keeps them as "inf"
+  // (JSON has no infinity), and resume and eval read them back.
+  const auto whole = RunDir("open_whole"), parts = RunDir("open_parts");
+  const std::string args =
+      "train --env hopper --agent random --boundary height-band --set boundary.signal=torso_height "
+      "--set boundary.low=1.0 --set boundary.high=inf --steps 3000 --seed 2 --eval-every 1000 "
+      "--eval-episodes 2 --out ";
+  ASSERT_EQ(Spotter(args + "'" + whole.string() + "'").code, 0);
+  const auto config = nlohmann::json::parse(Slurp(whole / "config.json"));
+  EXPECT_EQ(config["env"]["params"]["healthy_z_high"], "inf");
+  EXPECT_EQ(config["boundary"]["params"]["high"], "inf");
+  ASSERT_EQ(Spotter(args + "'" + parts.string() + "' --stop-at-step 1500").code, 3);
+  const auto resumed = Spotter("train --resume '" + parts.string() + "'");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(Slurp(whole / "episodes.csv"), Slurp(parts / "episodes.csv"));
+  const auto eval = Spotter("eval --run '" + parts.string() + "' --episodes 2");
+  EXPECT_EQ(eval.code, 0) << eval.err;
 }
 
 TEST(Train, AnExistingRunIsNeverOverwritten) {
