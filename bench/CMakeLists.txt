@@ -13,3 +13,10 @@ target_link_libraries(guard_bench PRIVATE spotter_core spotter_warnings)
 target_compile_options(guard_bench PRIVATE -O2)
 get_property(bench_plugins GLOBAL PROPERTY SPOTTER_PLUGIN_TARGETS)
 add_dependencies(guard_bench ${bench_plugins})
+
+# env_bench: env steps/s of every env plugin (or those named), zero and random actions, physics
+# alone. It finds the envs at run time through the registry, so it depends on every plugin.
+add_executable(env_bench env_bench.cc)
+target_link_libraries(env_bench PRIVATE spotter_core spotter_warnings)
+target_compile_options(env_bench PRIVATE -O2)
+add_dependencies(env_bench ${bench_plugins})
