@@ -17,20 +17,50 @@
 #   norm_adv true                         RLtools: NORMALIZE_ADVANTAGE true (its default)
 #   hidden_sizes 64,64, relu              RLtools: ACTOR/CRITIC_HIDDEN_DIM 64, 3 layers, RELU
 #   learning_rate 1e-3, anneal_lr false   RLtools: Adam, alpha 1e-3, constant
-#   adam_eps 1e-7                         RLtools: Adam with TensorFlow's defaults (epsilon 1e-7)
+#   adam_eps 1e-7                         RLtools: Adam with TensorFlow's defaults (epsilon 1e-7), the
+#                                         PPO loop's default and what the benchmark program
+#                                         src/rl/environments/pendulum/ppo/cpu/training.cpp uses;
+#                                         the pendulum PPO config next to it (cpu/config.h) takes
+#                                         PyTorch's 1e-8 (tried: median -183.5)
 #   clip_vloss false, max_grad_norm 0     RLtools: a plain squared-error value loss, no gradient clipping
 #   norm_reward false                     RLtools: no reward scaling
-#   vf_coef 0.5                           RLtools trains the critic with its own Adam; with a
-#                                         per-element Adam and no gradient clipping the
-#                                         coefficient changes almost nothing (only against eps)
+#   vf_coef 0.5                           RLtools steps the critic with the actor's Adam object
+#                                         (rl/algorithms/ppo/operations_generic.h, train()), each
+#                                         parameter with its own moments; with a per-element Adam
+#                                         and no gradient clipping the coefficient changes almost
+#                                         nothing (only against eps)
 #   eval: one evaluation at the end, 1000 deterministic episodes (the benchmark's 1000 episodes);
 #   the run's summary.json keeps its seconds apart (eval_seconds), and bench/pendulum_race.sh
 #   reports the training time without them.
-# Where Spotter still differs: the observation statistics update at every step (Gymnasium's
-# NormalizeObservation; RLtools fixes them after one warm-up rollout), CleanRL's orthogonal
-# initialization, advantages normalized per minibatch, and actions in torque units: RLtools'
-# pendulum scales a [-1, 1] action by max_torque 2, so its std 2.0 is 4 N m here (ln 4 for
-# init_log_std made no difference over seeds 1 to 5: median -183.5 against -184.4).
+# Where Spotter still differs, each tried as an agent option over seeds 1 to 5 against the median
+# -181.7 of this file (closed-form dynamics; plugins/agents/ppo/README.md has the table), and
+# kept at Spotter's default because none reached RLtools' -172:
+#   observation statistics      Gymnasium's, updated at every step. RLtools fixes them after one
+#                               warm-up rollout (rl/algorithms/ppo/loop/core/config.h:
+#                               OBSERVATION_NORMALIZATION_WARMUP_STEPS 1, NORMALIZE_OBSERVATIONS_
+#                               CONTINUOUSLY false): agent.norm_obs_stats=warmup -194.5 (-193.0
+#                               with 4096 more steps, as RLtools), first_rollout -192.5
+#   initialization              CleanRL's orthogonal. RLtools: nn/layers/dense KaimingUniform
+#                               (legacy), torch.nn.Linear's U(+-1/sqrt(fan_in)): agent.init=uniform
+#                               -181.4
+#   Adam's bias corrections     torch's. RLtools' PPO train() steps actor and critic with one Adam
+#                               whose age counts both (rl/algorithms/ppo/operations_generic.h,
+#                               nn/optimizers/adam): agent.adam_bias_correction=rltools -181.8;
+#                               with init uniform -180.9; with all of the above -185.2 to -188.2
+#   advantage normalization     per minibatch, as RLtools (its BATCH_SIZE is the minibatch;
+#                               population std + 1e-8 there, unbiased std here): nothing to change
+#   actions                     in torque units: RLtools' pendulum scales a [-1, 1] action by
+#                               max_torque 2, so its std 2.0 is 4 N m here (ln 4 for init_log_std
+#                               made no difference: median -183.5 against -184.4). Its reward also
+#                               charges the unclamped action (rl/environments/pendulum/
+#                               operations_generic.h), Gymnasium's the clipped torque: an env
+#                               difference
+#   truncation                  bootstrapped from the final observation; RLtools gives the
+#                               truncated step advantage 0 (estimate_generalized_advantages)
+# (These settings are those of src/rl/environments/pendulum/ppo/cpu/config.h. The benchmark
+# program cpu/training.cpp, MEDIUM mode, in the version read (a6ff4384), sets the same sizes but
+# does not override INITIAL_ACTION_STD or NORMALIZE_OBSERVATIONS, whose PPO defaults are 0.5 and
+# off; not tried, as issue 8 fixes std 2.0 and normalization on.)
 description: PPO on pendulum with RLtools' benchmark settings (4 envs x 1024 steps, 75 iterations, minibatch 256, 2 epochs)
 env: pendulum
 agent: ppo

@@ -29,14 +29,29 @@ struct Adam {
     step = 0;
   }
 
-  /// One step with learning rate `lr`.
-  void Step(float* params, const float* grads, double lr) {
+  /// One step with learning rate `lr`. With `split` >= 0 the parameters [0, split) and
+  /// [split, size) are corrected as if one Adam, one age counter, stepped them one after the
+  /// other (RLtools' PPO steps its actor, then its critic, with one optimizer): at the t-th call
+  /// the first part uses t' = 2t - 1 in the bias corrections, the rest t' = 2t. `step` counts the
+  /// calls either way.
+  void Step(float* params, const float* grads, double lr, std::int64_t split = -1) {
     ++step;
-    const double bias_correction1 = 1.0 - std::pow(beta1, double(step));
-    const double bias_correction2 = 1.0 - std::pow(beta2, double(step));
-    AdamUpdate(params, exp_avg.data(), exp_avg_sq.data(), grads, exp_avg.size(), float(beta1),
-               float(beta2), float(lr / bias_correction1), float(std::sqrt(bias_correction2)),
-               float(eps));
+    if (split < 0) {
+      Range(params, grads, 0, exp_avg.size(), lr, step);
+      return;
+    }
+    Range(params, grads, 0, split, lr, 2 * step - 1);
+    Range(params, grads, split, exp_avg.size() - split, lr, 2 * step);
+  }
+
+ private:
+  void Range(float* params, const float* grads, std::int64_t first, std::int64_t n, double lr,
+             std::int64_t age) {
+    const double bias_correction1 = 1.0 - std::pow(beta1, double(age));
+    const double bias_correction2 = 1.0 - std::pow(beta2, double(age));
+    AdamUpdate(params + first, exp_avg.data() + first, exp_avg_sq.data() + first, grads + first, n,
+               float(beta1), float(beta2), float(lr / bias_correction1),
+               float(std::sqrt(bias_correction2)), float(eps));
   }
 };
 

@@ -44,9 +44,20 @@ void Orthogonal(int rows, int cols, double gain, Rng& rng, float* out) {
   Eigen::Map<RowMatrixXf>(out, rows, cols) = (gain * w).cast<float>();
 }
 
-void InitializeMlp(const Mlp& mlp, double head_gain, Rng& rng, float* params) {
+void InitializeMlp(const Mlp& mlp, double head_gain, Init init, Rng& rng, float* params) {
   for (std::size_t i = 0; i < mlp.layers.size(); ++i) {
     const Linear& l = mlp.layers[i];
+    if (init == Init::kUniform) {
+      // kaiming_uniform_(a = sqrt 5) gives the bound sqrt(3) * sqrt(2 / 6) / sqrt(in) = 1 /
+      // sqrt(in) for the weights; the bias bound is 1 / sqrt(in) too.
+      const double bound = 1.0 / std::sqrt(double(l.in));
+      const std::int64_t weights = std::int64_t{l.in} * l.out;
+      for (std::int64_t k = 0; k < weights; ++k)
+        params[l.weight + k] = static_cast<float>(rng.Uniform(-bound, bound));
+      for (int k = 0; k < l.out; ++k)
+        params[l.bias + k] = static_cast<float>(rng.Uniform(-bound, bound));
+      continue;
+    }
     const bool head = i + 1 == mlp.layers.size();
     Orthogonal(l.out, l.in, head ? head_gain : std::sqrt(2.0), rng, params + l.weight);
     Eigen::Map<Eigen::VectorXf>(params + l.bias, l.out).setZero();
@@ -70,13 +81,14 @@ NetLayout MakeNetLayout(int inputs, int outputs, bool discrete, const std::vecto
   return layout;
 }
 
-void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float* params) {
-  InitializeMlp(layout.actor, 0.01, rng, params);
+void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float* params,
+                   Init init) {
+  InitializeMlp(layout.actor, 0.01, init, rng, params);
   if (layout.log_std >= 0) {
     Eigen::Map<Eigen::VectorXf>(params + layout.log_std, layout.actor.outputs())
         .setConstant(static_cast<float>(init_log_std));
   }
-  InitializeMlp(layout.critic, 1.0, rng, params);
+  InitializeMlp(layout.critic, 1.0, init, rng, params);
 }
 
 void PackWeights(const Mlp& mlp, const float* params, std::vector<float>& packed) {

@@ -19,6 +19,12 @@ namespace spotter::agents::ppo {
 
 enum class Activation { kTanh, kRelu };
 
+/// How InitializeNet() draws the weights.
+enum class Init {
+  kOrthogonal,  ///< CleanRL's layer_init (orthogonal weights, zero biases).
+  kUniform,     ///< torch.nn.Linear's default: weights and biases U(-1/sqrt(in), 1/sqrt(in)).
+};
+
 /// A row-major float matrix, the memory order of a torch weight.
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -54,8 +60,11 @@ NetLayout MakeNetLayout(int inputs, int outputs, bool discrete, const std::vecto
 /// CleanRL's layer_init: every weight orthogonal (torch.nn.init.orthogonal_, drawn from `rng`
 /// as the QR of a Gaussian matrix), with gain sqrt(2) on hidden layers, 0.01 on the policy head
 /// and 1 on the value head; biases 0; the log-std set to `init_log_std`. Draws the actor's
-/// layers first, then the critic's.
-void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float* params);
+/// layers first, then the critic's. With Init::kUniform every layer (heads included) instead
+/// draws its weights, row by row, then its biases uniformly in [-1/sqrt(in), 1/sqrt(in)), as
+/// torch.nn.Linear's default and RLtools' KaimingUniform (legacy) initializer do.
+void InitializeNet(const NetLayout& layout, double init_log_std, Rng& rng, float* params,
+                   Init init = Init::kOrthogonal);
 
 /// The activations of one forward pass, kept for the backward pass.
 struct MlpTrace {

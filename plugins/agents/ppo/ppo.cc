@@ -64,11 +64,18 @@ ParamSchema Ppo::Schema() {
       .Range(0, 1e6)
       .Double("adam_eps", 1e-5, "", "Adam's epsilon (CleanRL's 1e-5; torch's default 1e-8)")
       .Range(0, 1)
+      .Choice("adam_bias_correction", "torch", {"torch", "rltools"},
+              "Adam's bias corrections at the t-th step: torch's 1 - beta^t for both nets, or "
+              "RLtools' PPO (one Adam stepped for actor then critic: t' = 2t - 1 and 2t)")
       .Double("target_kl", 0.0, "",
               "stop the update when a minibatch's approx_kl exceeds it (0: off)")
       .Range(0, 100)
       .Bool("norm_adv", true, "normalize advantages per minibatch")
       .Bool("norm_obs", false, "normalize observations by running mean and variance (clip 10)")
+      .Choice("norm_obs_stats", "running", {"running", "first_rollout", "warmup"},
+              "norm_obs statistics: updated at every training step (Gymnasium); over the first "
+              "rollout only, then fixed; or warmup: that rollout acts on raw observations and "
+              "is not learned from (RLtools' warm-up; it uses one rollout of the steps)")
       .Bool("norm_reward", false,
             "scale rewards by the running std of the discounted return (clip 10)")
       .String("hidden_sizes", "64,64",
@@ -76,6 +83,9 @@ ParamSchema Ppo::Schema() {
       .Choice("activation", "tanh", {"tanh", "relu"}, "activation of the hidden layers")
       .Double("init_log_std", 0.0, "", "initial log standard deviation of Gaussian actions (Box)")
       .Range(-20, 5)
+      .Choice("init", "orthogonal", {"orthogonal", "uniform"},
+              "weights: CleanRL's orthogonal (gains sqrt 2, 0.01 policy, 1 value; biases 0) or "
+              "torch.nn.Linear's U(+-1/sqrt(fan_in)) for weights and biases (RLtools' default)")
       .Choice("backend", "eigen", {"eigen", "torch"},
               "update by hand-written Eigen passes or by libtorch autograd (same algorithm)");
 }
@@ -93,12 +103,16 @@ Ppo::Ppo(const ParamValues& values)
             values.GetDouble("ent_coef"), values.GetDouble("vf_coef"), values.GetBool("norm_adv")},
       max_grad_norm_(values.GetDouble("max_grad_norm")),
       adam_eps_(values.GetDouble("adam_eps")),
+      adam_rltools_age_(values.GetString("adam_bias_correction") == "rltools"),
       target_kl_(values.GetDouble("target_kl")),
       norm_obs_(values.GetBool("norm_obs")),
+      norm_obs_frozen_(values.GetString("norm_obs_stats") != "running"),
+      norm_obs_warmup_(values.GetString("norm_obs_stats") == "warmup"),
       norm_reward_(values.GetBool("norm_reward")),
       hidden_(HiddenSizes(values.GetString("hidden_sizes"))),
       activation_(values.GetString("activation") == "relu" ? Activation::kRelu : Activation::kTanh),
       init_log_std_(values.GetDouble("init_log_std")),
+      init_(values.GetString("init") == "uniform" ? ppo::Init::kUniform : ppo::Init::kOrthogonal),
       eigen_backend_(values.GetString("backend") == "eigen") {
   const std::int64_t batch = std::int64_t{num_steps_} * num_envs_;
   if (batch > kMaxBatch) {
@@ -147,11 +161,11 @@ void Ppo::Initialize(const AgentSetup& setup) {
   ppo::SetThreads(setup.threads);
   eigen_.set_parallel(eigen_backend_ && setup.threads >= 2);
 
-  // Networks, initialized from the agent's own generator (CleanRL's layer_init).
+  // Networks, initialized from the agent's own generator (CleanRL's layer_init, or uniform).
   rng_.Seed(setup.seed);
   layout_ = ppo::MakeNetLayout(obs_size_, outputs, discrete_, hidden_, activation_);
   net_ = std::make_unique<ppo::TorchNet>(layout_);
-  ppo::InitializeNet(layout_, init_log_std_, rng_, net_->params());
+  ppo::InitializeNet(layout_, init_log_std_, rng_, net_->params(), init_);
   adam_.Reset(layout_.size);
   adam_.eps = adam_eps_;
 
@@ -181,7 +195,8 @@ void Ppo::Initialize(const AgentSetup& setup) {
 
 void Ppo::Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                     Eigen::Ref<Eigen::MatrixXf> out) const {
-  if (!norm_obs_) {
+  // norm_obs_stats warmup: the first rollout (update_ 0) acts on the raw observations.
+  if (!norm_obs_ || (norm_obs_warmup_ && update_ == 0)) {
     out = observations.cast<float>();
     return;
   }
@@ -288,8 +303,9 @@ void Ppo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
     throw ContractError(std::string(kWho) + ": Act() on a full rollout; call Update() first");
   }
   // Update the observation statistics with this step's observations, then normalize them into
-  // the rollout slot of this step (Gymnasium NormalizeObservation order).
-  if (norm_obs_) obs_rms_.Update(observations);
+  // the rollout slot of this step (Gymnasium NormalizeObservation order). With norm_obs_stats
+  // first_rollout only the first rollout's steps update them (update_ counts the Update()s done).
+  if (norm_obs_ && (!norm_obs_frozen_ || update_ == 0)) obs_rms_.Update(observations);
   const Eigen::Index first = Eigen::Index{rollout_.step} * num_envs_;
   auto x = rollout_.obs.middleCols(first, num_envs_);
   Normalize(observations, x);
@@ -357,6 +373,14 @@ std::vector<Metric> Ppo::Update() {
   if (rollout_.step < num_steps_) return {};
   const int n = num_steps_ * num_envs_;
   Rollout& r = rollout_;
+
+  // norm_obs_stats warmup: the first rollout only gave the observation statistics (fixed from
+  // now on, as RLtools' warm-up rollout); it is dropped unlearned, but counts as an update.
+  if (norm_obs_ && norm_obs_warmup_ && update_ == 0) {
+    ++update_;
+    r.step = 0;
+    return {};
+  }
 
   // V(s_t) of the whole rollout in one pass (the weights have not changed since it was acted).
   Forward(r.obs, false, true, &rollout_trace_);
@@ -427,7 +451,10 @@ std::vector<Metric> Ppo::Update() {
       // Global gradient-norm clipping: g *= min(1, max_grad_norm / (|g| + 1e-6)) (off at 0).
       if (max_grad_norm_ > 0) ppo::ClipGradNorm(net_->grads(), layout_.size, max_grad_norm_);
       // Adam (Kingma & Ba 2015) on the one flat parameter tensor.
-      adam_.Step(net_->params(), net_->grads(), lr);
+      // With adam_bias_correction rltools the actor (and log-std) and the critic get the ages of
+      // RLtools' two steps of one optimizer; the critic's parameters follow the actor's.
+      adam_.Step(net_->params(), net_->grads(), lr,
+                 adam_rltools_age_ ? layout_.critic.layers.front().weight : -1);
       clipfrac_sum += last.clipfrac;
       ++minibatches;
       // KL early stop: approx_kl = mean((r - 1) - log r) of this minibatch above target_kl ends

@@ -90,12 +90,16 @@ class Ppo final : public Agent {
   const ppo::LossConfig loss_;
   const double max_grad_norm_;
   const double adam_eps_;
+  const bool adam_rltools_age_;  ///< adam_bias_correction rltools (see ppo::Adam::Step).
   const double target_kl_;
   const bool norm_obs_;
+  const bool norm_obs_frozen_;  ///< norm_obs_stats first_rollout or warmup: rollout 1's only.
+  const bool norm_obs_warmup_;  ///< norm_obs_stats warmup: rollout 1 acts raw and is not learned.
   const bool norm_reward_;
   const std::vector<int> hidden_;
   const ppo::Activation activation_;
   const double init_log_std_;
+  const ppo::Init init_;
   const bool eigen_backend_;
 
   // Set by Initialize().

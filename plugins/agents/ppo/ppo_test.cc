@@ -124,6 +124,33 @@ TEST(Net, LayerInitIsOrthogonalWithCleanRlGains) {
   check(layout.critic.layers[2], 1.0);
 }
 
+TEST(Net, UniformInitIsTorchLinearDefaultOnEveryLayer) {
+  const NetLayout layout = agents::ppo::MakeNetLayout(3, 1, false, {64, 64}, Activation::kRelu);
+  agents::ppo::TorchNet net(layout), same(layout);
+  Rng rng(3), rng_again(3);
+  agents::ppo::InitializeNet(layout, 0.5, rng, net.params(), agents::ppo::Init::kUniform);
+  agents::ppo::InitializeNet(layout, 0.5, rng_again, same.params(), agents::ppo::Init::kUniform);
+  EXPECT_TRUE(std::equal(net.params(), net.params() + layout.size, same.params()));
+  auto check = [&](const agents::ppo::Linear& l) {
+    const double bound = 1.0 / std::sqrt(double(l.in));
+    for (const auto& [offset, count] : {std::pair{l.weight, std::int64_t{l.in} * l.out},
+                                        std::pair{l.bias, std::int64_t{l.out}}}) {
+      const Eigen::Map<const Eigen::ArrayXf> v(net.params() + offset, count);
+      EXPECT_LE(v.abs().maxCoeff(), bound);
+      // U(-b, b): mean 0, standard deviation b / sqrt(3); the head's bias is one draw.
+      if (count >= 64) {
+        EXPECT_GT(v.abs().maxCoeff(), 0.8 * bound);
+        const double sd = std::sqrt((v.cast<double>() - v.cast<double>().mean()).square().mean());
+        EXPECT_NEAR(sd, bound / std::sqrt(3.0), 0.15 * bound);
+      }
+      EXPECT_NE(v.abs().sum(), 0.0f);  // biases are drawn too, not zeroed
+    }
+  };
+  for (const auto* mlp : {&layout.actor, &layout.critic})
+    for (const auto& l : mlp->layers) check(l);
+  EXPECT_EQ(net.params()[layout.log_std], 0.5f);
+}
+
 /// A random minibatch for `layout`, with old log-probabilities spread around the current ones
 /// so that some ratios fall outside the clip range.
 agents::ppo::Minibatch RandomMinibatch(const NetLayout& layout, agents::ppo::TorchNet& net, int m,
@@ -219,6 +246,44 @@ INSTANTIATE_TEST_SUITE_P(AllCases, Backends,
                                   (info.param.clip_vloss ? "ClipVloss" : "") +
                                   (info.param.norm_adv ? "NormAdv" : "");
                          });
+
+TEST(Adam, RlToolsAgesCorrectTheTwoPartsAsTwoStepsOfOneOptimizer) {
+  // RLtools' PPO: one Adam, whose age counts every step(), steps the actor and then the critic;
+  // so at the t-th minibatch the actor is corrected with age 2t - 1 and the critic with 2t. The
+  // reference is Adam's formula in double with those ages.
+  const int n = 50, split = 20;
+  Rng rng(6);
+  Eigen::VectorXf mine(n);
+  for (int i = 0; i < n; ++i) mine[i] = float(rng.Normal());
+  Eigen::VectorXd p = mine.cast<double>(), m = Eigen::VectorXd::Zero(n), v = m;
+  agents::ppo::Adam adam;
+  adam.Reset(n);
+  adam.eps = 1e-7;
+  const double lr = 1e-3, b1 = 0.9, b2 = 0.999;
+  for (int t = 1; t <= 6; ++t) {
+    Eigen::VectorXf g(n);
+    for (int i = 0; i < n; ++i) g[i] = float(rng.Normal(0, 0.3));
+    adam.Step(mine.data(), g.data(), lr, split);
+    for (int i = 0; i < n; ++i) {
+      const double age = i < split ? 2 * t - 1 : 2 * t;
+      m[i] = b1 * m[i] + (1 - b1) * g[i];
+      v[i] = b2 * v[i] + (1 - b2) * double(g[i]) * g[i];
+      p[i] -= lr / (1 - std::pow(b1, age)) * m[i] /
+              (std::sqrt(v[i]) / std::sqrt(1 - std::pow(b2, age)) + 1e-7);
+    }
+    EXPECT_EQ(adam.step, t);  // the checkpointed counter still counts calls
+  }
+  EXPECT_LT((mine.cast<double>() - p).cwiseAbs().maxCoeff(), 1e-6);
+  // The ages differ from torch's: the same gradients without the split move elsewhere.
+  agents::ppo::Adam plain;
+  plain.Reset(n);
+  Eigen::VectorXf a = Eigen::VectorXf::Ones(n), b = a, g = Eigen::VectorXf::Constant(n, 0.5f);
+  plain.Step(a.data(), g.data(), lr);
+  adam.Reset(n);
+  adam.Step(b.data(), g.data(), lr, split);
+  EXPECT_EQ(a.head(split), b.head(split));          // age 1 both
+  EXPECT_NE(a.tail(n - split), b.tail(n - split));  // age 1 against age 2
+}
 
 TEST(Adam, MatchesTorchAdamAndClipGradNorm) {
   const int n = 1000;
@@ -472,9 +537,16 @@ TEST_F(PpoAgent, SaveThenLoadContinuesBitIdentically) {
   const Space discrete = Discrete(3);
   const Space box = Box(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
   for (const Space& space : {discrete, box}) {
-    for (const char* backend : {"eigen", "torch"}) {
+    for (const char* backend : {"eigen", "torch", "eigen-rltools", "eigen-warmup"}) {
       Settings settings = kSmall;
-      settings.emplace_back("backend", backend);
+      const std::string variant = backend;
+      settings.emplace_back("backend", variant == "torch" ? "torch" : "eigen");
+      if (variant == "eigen-rltools") {  // the options that follow RLtools
+        settings.emplace_back("norm_obs_stats", "first_rollout");
+        settings.emplace_back("init", "uniform");
+        settings.emplace_back("adam_bias_correction", "rltools");
+      }
+      if (variant == "eigen-warmup") settings.emplace_back("norm_obs_stats", "warmup");
       auto a = Make(space, 7, settings);
       Loop loop(100);
       loop.Run(*a, 8 + 3);  // one update, then 3 steps into the next rollout
@@ -616,6 +688,95 @@ TEST_F(PpoAgent, SameSeedSameUpdatesOtherSeedOtherActions) {
   Loop l1(5), l2(5), l3(5);
   auto a = Make(Discrete(2), 3, kSmall), b = Make(Discrete(2), 3, kSmall),
        c = Make(Discrete(2), 4, kSmall);
+  l1.Run(*a, 30);
+  l2.Run(*b, 30);
+  l3.Run(*c, 30);
+  EXPECT_EQ(l1.record, l2.record);
+  EXPECT_NE(l1.record, l3.record);
+}
+
+TEST_F(PpoAgent, FirstRolloutObservationStatisticsStayFixedAfterIt) {
+  // Between two updates the weights are fixed, so a deterministic action on a fixed observation
+  // changes only when the observation statistics do: at every step with norm_obs_stats running,
+  // during the first rollout only with first_rollout.
+  const Space box = Box(Eigen::VectorXd::Constant(1, -100), Eigen::VectorXd::Constant(1, 100));
+  const Eigen::MatrixXd probe = Eigen::MatrixXd::Constant(3, 1, 0.7);
+  auto probe_actions = [&](const char* mode, int from, int to) {
+    Settings settings = kSmall;  // 2 envs x 8 steps, norm_obs on
+    settings.emplace_back("norm_obs_stats", mode);
+    auto agent = Make(box, 4, settings);
+    Loop loop(21);
+    std::vector<double> actions;
+    Eigen::MatrixXd action;
+    for (int step = 0; step < to; ++step) {
+      loop.Run(*agent, 1);
+      agent->Act(probe, true, action);
+      if (step >= from) actions.push_back(action(0, 0));
+    }
+    return actions;
+  };
+  // Steps 1-6 of rollout 1 (no update yet), then steps 9-14 of rollout 2 (after update 1).
+  for (const char* mode : {"running", "first_rollout"}) {
+    const auto first = probe_actions(mode, 0, 7), second = probe_actions(mode, 8, 15);
+    EXPECT_NE(first.front(), first.back()) << mode << ": statistics update in rollout 1";
+    if (std::string(mode) == "running") {
+      EXPECT_NE(second.front(), second.back()) << "running: statistics update in rollout 2";
+    } else {
+      for (double a : second) EXPECT_EQ(a, second.front()) << "first_rollout: fixed in rollout 2";
+    }
+  }
+  // warmup: rollout 1 acts on the raw observations (the probe's action stays put while the
+  // statistics gather), its Update() learns nothing and reports nothing, and rollout 2 acts on
+  // the statistics of rollout 1, fixed.
+  {
+    Settings settings = kSmall;
+    settings.emplace_back("norm_obs_stats", "warmup");
+    auto agent = Make(box, 4, settings);
+    auto reference = Make(box, 4, settings);  // never trained: the initial weights
+    Loop loop(21);
+    Eigen::MatrixXd action, raw;
+    reference->Act(probe, true, raw);
+    std::vector<double> second;
+    std::size_t recorded = 0;  // a step records its actions, an evaluation and update metrics
+    for (int step = 0; step < 15; ++step) {
+      const std::size_t before = loop.record.size();
+      loop.Run(*agent, 1);
+      if (step == 6) recorded = loop.record.size() - before;
+      if (step == 7) {
+        EXPECT_EQ(loop.record.size() - before, recorded) << "warm-up Update() metrics";
+      }
+      agent->Act(probe, true, action);
+      if (step < 7) {
+        EXPECT_EQ(action(0, 0), raw(0, 0)) << "warm-up acts raw, step " << step;
+      }
+      if (step >= 8) second.push_back(action(0, 0));
+    }
+    for (double a : second) EXPECT_EQ(a, second.front()) << "warmup: fixed in rollout 2";
+    // The weights are still the initial ones (nothing was learned), the input is normalized now.
+    EXPECT_NE(second.front(), raw(0, 0));
+    loop.Run(*agent, 1);  // step 15: the first real update changes the weights
+    agent->Act(probe, true, action);
+    EXPECT_NE(action(0, 0), second.front());
+  }
+  // With the default (running) the same agent as before this option existed: the same actions
+  // as norm_obs_stats given explicitly.
+  Loop l1(5), l2(5);
+  Settings explicit_running = kSmall;
+  explicit_running.emplace_back("norm_obs_stats", "running");
+  explicit_running.emplace_back("init", "orthogonal");
+  auto a = Make(box, 3, kSmall), b = Make(box, 3, explicit_running);
+  l1.Run(*a, 20);
+  l2.Run(*b, 20);
+  EXPECT_EQ(l1.record, l2.record);
+}
+
+TEST_F(PpoAgent, RlToolsOptionsAreDeterministicPerSeed) {
+  Settings settings = kSmall;
+  settings.emplace_back("norm_obs_stats", "first_rollout");
+  settings.emplace_back("init", "uniform");
+  const Space box = Box(Eigen::VectorXd::Constant(1, -2), Eigen::VectorXd::Constant(1, 2));
+  Loop l1(5), l2(5), l3(5);
+  auto a = Make(box, 3, settings), b = Make(box, 3, settings), c = Make(box, 4, settings);
   l1.Run(*a, 30);
   l2.Run(*b, 30);
   l3.Run(*c, 30);
