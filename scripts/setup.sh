@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libyaml-cpp-dev
   clang-format
+  gnuplot-nox openmpi-bin libopenmpi-dev
 )
 
 missing=()

@@ -66,3 +66,27 @@ add_test(NAME sdk.out-of-tree
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree.sh ${CMAKE_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(sdk.out-of-tree PROPERTIES TIMEOUT 600)
+
+# Sweeps: the grid, names, shards and the report's statistics (no processes, no plugins).
+add_executable(sweep_tests unit/sweep_test.cc)
+target_link_libraries(sweep_tests PRIVATE spotter_sweep spotter_warnings GTest::gtest_main
+                      GTest::gmock)
+target_compile_definitions(sweep_tests PRIVATE SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sweep_tests TEST_PREFIX "sweep." DISCOVERY_MODE PRE_TEST)
+
+# `spotter sweep` and `spotter report` end to end (the MPI case runs when MPI was found).
+add_executable(sweep_cli_tests integration/sweep_cli_test.cc)
+target_link_libraries(sweep_cli_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json)
+if(SPOTTER_WITH_MPI)
+  set(spotter_test_mpi 1)
+else()
+  set(spotter_test_mpi 0)
+endif()
+target_compile_definitions(sweep_cli_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>"
+                           SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SPOTTER_TEST_MPI=${spotter_test_mpi}
+                           SPOTTER_MPIEXEC="${SPOTTER_MPIEXEC}")
+add_dependencies(sweep_cli_tests spotter)
+gtest_discover_tests(sweep_cli_tests TEST_PREFIX "sweep-cli." DISCOVERY_MODE PRE_TEST
+                     PROPERTIES TIMEOUT 600)

@@ -53,5 +53,8 @@ int RunTrain(const std::vector<std::string>& args);
 int RunEval(const std::vector<std::string>& args);
 int RunCompare(const std::vector<std::string>& args);
 int RunCheck(const std::vector<std::string>& args);
+int RunSweep(const std::vector<std::string>& args);
+int RunSweepChild(const std::vector<std::string>& args);
+int RunReport(const std::vector<std::string>& args);
 
 }  // namespace spotter::cli

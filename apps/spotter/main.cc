@@ -18,6 +18,8 @@ commands:
   eval       evaluate the final checkpoint of a run folder
   check      run the conformance checks of a plugin (by name or .so file)
   compare    a table of finished runs grouped by setting, with median steps to the threshold
+  sweep      run a sweep file's grid of settings x seeds (resumable; --jobs, --shard, Slurm, MPI)
+  report     statistics and learning curves of sweep folders (report.md, report.csv, PNGs)
 
 spotter COMMAND --help shows the options of a command.
 plugins are searched in the built-in folder, then SPOTTER_PLUGIN_PATH, then --plugin-path.)";
@@ -45,9 +47,12 @@ int main(int argc, char** argv) {
     if (command == "eval") return RunEval(args);
     if (command == "compare") return RunCompare(args);
     if (command == "check") return RunCheck(args);
+    if (command == "sweep") return RunSweep(args);
+    if (command == "__sweep-run") return RunSweepChild(args);
+    if (command == "report") return RunReport(args);
     std::cerr << "spotter: unknown command '" << command
-              << "'; commands: list, describe, rollout, train, eval, check, compare (see spotter "
-                 "--help)\n";
+              << "'; commands: list, describe, rollout, train, eval, check, compare, sweep, "
+                 "report (see spotter --help)\n";
     return 2;
   } catch (const UsageError& e) {
     std::cerr << "spotter " << command << ": " << e.what() << '\n';

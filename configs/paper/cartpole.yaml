@@ -11,7 +11,10 @@
 #       --set boundary.penalty=-5 --seed 1 --out runs/paper/cp-6-5-s1
 # and the baseline (the same file without the boundary):
 #   spotter train --config configs/ppo/cartpole.yaml --seed 1 --out runs/paper/cp-none-s1
-# The `sweep` section lists the whole grid for `spotter sweep` (a later issue); train ignores it.
+# The `sweep` section is the whole grid, 19 settings x 10 seeds (train ignores it):
+#   spotter sweep configs/paper/cartpole.yaml --jobs 2 --out sweeps/cartpole
+#   spotter report sweeps/cartpole --out reports/cartpole
+# (format, order, folders and statistics: docs/sweeps.md).
 description: the paper's CartPole boundary grid (rings x penalties, push), PPO with CleanRL's defaults
 env: cartpole
 agent: ppo
@@ -39,6 +42,7 @@ set:
   agent.max_grad_norm: 0.5
 sweep:
   seeds: 10
+  threshold: 475
   grid:
     - boundary: none
     - boundary: ring-angle

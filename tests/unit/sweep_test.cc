@@ -1,0 +1,326 @@
+// The sweep's grid, names, slices and the report's statistics, without processes or plugins.
+#include "sweep.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "cli.h"
+
+namespace {
+
+using namespace spotter::sweep;
+using spotter::cli::UsageError;
+using ::testing::HasSubstr;
+
+const double kInf = std::numeric_limits<double>::infinity();
+
+constexpr const char* kSmall = R"(
+env: cartpole
+agent: random
+boundary: ring-angle
+intervention: push
+steps: 2000
+set:
+  boundary.limit: 10.8
+  env.max_episode_steps: 200
+sweep:
+  seeds: 2
+  grid:
+    - boundary: none
+    - boundary: ring-angle
+      boundary.limit: [6, 8.4]
+      boundary.penalty: [0, -5, -10]
+)";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseSweepText(text, "f.yaml");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SweepGrid, EnumeratesInTheDocumentedOrder) {
+  const SweepFile s = ParseSweepText(kSmall, "small.yaml");
+  ASSERT_EQ(s.settings.size(), 7u);
+  ASSERT_EQ(s.runs.size(), 14u);
+  const std::vector<std::string> labels = {
+      "no boundary",
+      "ring-angle limit=6 penalty=0",
+      "ring-angle limit=6 penalty=-5",
+      "ring-angle limit=6 penalty=-10",
+      "ring-angle limit=8.4 penalty=0",
+      "ring-angle limit=8.4 penalty=-5",
+      "ring-angle limit=8.4 penalty=-10",
+  };
+  for (std::size_t i = 0; i < labels.size(); ++i) EXPECT_EQ(s.settings[i].label, labels[i]);
+  // Seeds outermost: every setting at seed 1, then every setting at seed 2.
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    EXPECT_EQ(s.runs[i].index, i);
+    EXPECT_EQ(s.runs[i].setting, static_cast<int>(i % 7));
+    EXPECT_EQ(s.runs[i].seed, i < 7 ? 1u : 2u);
+  }
+  EXPECT_EQ(s.settings[1].panel, "ring-angle limit=6");
+  EXPECT_EQ(s.settings[1].last_axis, "boundary.penalty");
+  EXPECT_TRUE(s.settings[0].baseline);
+  EXPECT_FALSE(s.settings[1].baseline);
+  // The baseline drops the boundary, its interventions and its settings; keeps the rest.
+  const auto& base = s.settings[0].config;
+  EXPECT_EQ(base.scalars.count("boundary"), 0u);
+  EXPECT_TRUE(base.interventions.empty());
+  EXPECT_EQ(base.sets.count("boundary.limit"), 0u);
+  EXPECT_EQ(base.sets.at("env.max_episode_steps"), "200");
+  EXPECT_EQ(s.settings[2].config.sets.at("boundary.limit"), "6");
+  EXPECT_EQ(s.settings[2].config.sets.at("boundary.penalty"), "-5");
+  // The train command's defaults are part of what is hashed.
+  EXPECT_EQ(base.scalars.at("eval-every"), "5000");
+}
+
+TEST(SweepGrid, NamesAreStableHashesOfTheCanonicalConfiguration) {
+  // FNV-1a 64 test vectors: the hash is the published function, not std::hash.
+  EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(Fnv1a64("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(Fnv1a64("foobar"), 0x85944171f73967e8ULL);
+  const SweepFile s = ParseSweepText(kSmall, "small.yaml");
+  EXPECT_EQ(CanonicalText(s.settings[0].config, 1u),
+            R"({"agent":"random","checkpoint-every":"0","env":"cartpole","eval-episodes":"10",)"
+            R"("eval-every":"5000","intervention":"","seed":"1",)"
+            R"("set":{"env.max_episode_steps":"200"},"steps":"2000","threads":"1"})");
+  // Pinned: these names must never change, on any machine (folders of old sweeps use them).
+  EXPECT_EQ(s.runs[0].id, ConfigId(s.settings[0].config, 1u));
+  EXPECT_EQ(s.runs[0].id, "3af314806654e954");
+  EXPECT_EQ(s.runs[9].id, "066f17f6f773a159");
+  std::set<std::string> ids;
+  for (const auto& r : s.runs) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), s.runs.size());
+
+  // Key order and number spelling do not matter; values do.
+  const SweepFile t = ParseSweepText(R"(
+agent: random
+set:
+  env.max_episode_steps: 200.0
+  boundary.limit: 1.08e1
+steps: 2000
+intervention: [push]
+boundary: ring-angle
+env: cartpole
+sweep:
+  seeds: [1, 2]
+  grid:
+    - boundary: none
+    - boundary.penalty: [0, -5, -10]
+      boundary.limit: [6.0, 8.40]
+      boundary: ring-angle
+)",
+                                     "t.yaml");
+  std::set<std::string> t_ids;
+  for (const auto& r : t.runs) t_ids.insert(r.id);
+  EXPECT_EQ(t_ids, ids);
+  EXPECT_EQ(t.runs[0].id, s.runs[0].id);
+}
+
+TEST(SweepGrid, ValuesAreNormalized) {
+  EXPECT_EQ(NormalizeValue("100000"), "100000");
+  EXPECT_EQ(NormalizeValue("+7"), "7");
+  EXPECT_EQ(NormalizeValue("2.5e-4"), "0.00025");
+  EXPECT_EQ(NormalizeValue("8.40"), "8.4");
+  EXPECT_EQ(NormalizeValue("-10.0"), "-10");
+  EXPECT_EQ(NormalizeValue("true"), "true");
+  EXPECT_EQ(NormalizeValue("pole_angle"), "pole_angle");
+}
+
+TEST(SweepGrid, TrainArgumentsCarryTheWholeConfiguration) {
+  const SweepFile s = ParseSweepText(kSmall, "small.yaml");
+  const auto a = TrainArgs(s.settings[2].config, 3, "out/x");
+  const std::vector<std::string> want = {"train",
+                                         "--env",
+                                         "cartpole",
+                                         "--agent",
+                                         "random",
+                                         "--boundary",
+                                         "ring-angle",
+                                         "--steps",
+                                         "2000",
+                                         "--eval-every",
+                                         "5000",
+                                         "--eval-episodes",
+                                         "10",
+                                         "--threads",
+                                         "1",
+                                         "--checkpoint-every",
+                                         "0",
+                                         "--intervention",
+                                         "push",
+                                         "--set",
+                                         "boundary.limit=6",
+                                         "--set",
+                                         "boundary.penalty=-5",
+                                         "--set",
+                                         "env.max_episode_steps=200",
+                                         "--seed",
+                                         "3",
+                                         "--out",
+                                         "out/x"};
+  EXPECT_EQ(a, want);
+}
+
+TEST(SweepGrid, ThePaperGridHas19SettingsAnd190Runs) {
+  const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
+  EXPECT_EQ(s.settings.size(), 19u);
+  EXPECT_EQ(s.runs.size(), 190u);
+  EXPECT_EQ(s.settings[0].label, "no boundary");
+  EXPECT_EQ(s.settings[18].label, "ring-angle limit=10.8 penalty=-15");
+}
+
+TEST(SweepShard, ShardsAreDisjointAndCoverTheGrid) {
+  const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
+  for (int n = 1; n <= 7; ++n) {
+    std::vector<int> owners(s.runs.size(), 0);
+    std::size_t biggest = 0, smallest = s.runs.size();
+    for (int i = 0; i < n; ++i) {
+      std::size_t size = 0;
+      for (const auto& r : s.runs) {
+        if (Shard{i, n}.Contains(r.index)) {
+          ++owners[r.index];
+          ++size;
+        }
+      }
+      biggest = std::max(biggest, size);
+      smallest = std::min(smallest, size);
+    }
+    for (std::size_t k = 0; k < owners.size(); ++k) EXPECT_EQ(owners[k], 1) << n << " " << k;
+    EXPECT_LE(biggest - smallest, 1u);  // balanced to one run
+  }
+}
+
+TEST(SweepShard, ParsesShardsAndSlurmArrays) {
+  EXPECT_EQ(ParseShard("2/5").index, 2);
+  EXPECT_EQ(ParseShard("2/5").count, 5);
+  for (const char* bad : {"5/5", "-1/3", "1/0", "1", "a/b", "1/2x"}) {
+    try {
+      ParseShard(bad);
+      ADD_FAILURE() << bad;
+    } catch (const UsageError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("0 <= I < N")) << bad;
+    }
+  }
+  std::map<std::string, std::string> env;
+  auto get = [&](const char* n) -> const char* {
+    auto it = env.find(n);
+    return it == env.end() ? nullptr : it->second.c_str();
+  };
+  EXPECT_FALSE(SlurmShard(get).has_value());
+  env = {{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_COUNT", "4"}};
+  EXPECT_EQ(SlurmShard(get)->index, 3);
+  EXPECT_EQ(SlurmShard(get)->count, 4);
+  env = {{"SLURM_ARRAY_TASK_ID", "12"},
+         {"SLURM_ARRAY_TASK_MIN", "10"},
+         {"SLURM_ARRAY_TASK_COUNT", "4"}};
+  EXPECT_EQ(SlurmShard(get)->index, 2);
+  env = {{"SLURM_ARRAY_TASK_ID", "9"}, {"SLURM_ARRAY_TASK_COUNT", "4"}};
+  try {
+    SlurmShard(get);
+    ADD_FAILURE();
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--array=0-(N-1)"));
+  }
+}
+
+TEST(SweepGrid, BadFilesSayWhatIsWrong) {
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\n"),
+              HasSubstr("no 'sweep' section"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  grid: []\n"),
+              HasSubstr("'sweep.seeds' is required"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 0\n"),
+              HasSubstr("'sweep.seeds' = 0 is out of range; allowed: 1 to 100000"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nseed: 3\nsweep:\n  seeds: 1\n"),
+              HasSubstr("'seed' is not allowed in a sweep file"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 1\n  grid:\n"
+                      "    - colour: [1, 2]\n"),
+              HasSubstr("sweep.grid block 1: key 'colour' is not allowed; allowed: env, agent"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 1\n  grid:\n"
+                      "    - boundary.limit: [6]\n      boundary: none\n"),
+              HasSubstr("'boundary.limit' is set with 'boundary: none'"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 1\n  grid:\n"
+                      "    - boundary: none\n    - boundary: none\n"),
+              HasSubstr("block 2 repeats the setting 'no boundary'"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsweep:\n  seeds: 1\n"),
+              HasSubstr("has no 'steps'"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 1\nsweep:\n  seeds: 1\n  bogus: 1\n"),
+              HasSubstr("unknown key 'sweep.bogus'; allowed: seeds, threshold, grid"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 1\nsweep:\n  seeds: 1\n  grid:\n"
+                      "    - boundary.limit: [6, 6.0]\n"),
+              HasSubstr("lists '6' twice"));
+}
+
+TEST(SweepStats, MedianCountsUnreachedAsInfinite) {
+  EXPECT_EQ(Median({3, 1, 2}), 2);
+  EXPECT_EQ(Median({4, 1, 3, 2}), 2.5);
+  EXPECT_EQ(Median({1, kInf, 2}), 2);
+  EXPECT_EQ(Median({1, kInf, kInf}), kInf);
+  EXPECT_EQ(Median({1, 2, kInf, kInf}), kInf);  // half never reached: not reached
+  EXPECT_TRUE(std::isnan(Median({})));
+}
+
+TEST(SweepStats, BootstrapIntervalsByHand) {
+  // One value: the interval is that value.
+  const Estimate one = BootstrapMedian({7}, 1);
+  EXPECT_EQ(one.value, 7);
+  EXPECT_EQ(one.low, 7);
+  EXPECT_EQ(one.high, 7);
+  // Two values a < b: resampled medians are a (p 1/4), (a+b)/2 (1/2), b (1/4); the 2.5% and
+  // 97.5% points are a and b.
+  const Estimate two = BootstrapMedian({10, 20}, 1);
+  EXPECT_EQ(two.value, 15);
+  EXPECT_EQ(two.low, 10);
+  EXPECT_EQ(two.high, 20);
+  // Same seed, same interval; a run that never reached makes the upper bound "not reached".
+  const Estimate a = BootstrapMedian({1000, 2000, 3000, 4000, kInf}, 42);
+  const Estimate b = BootstrapMedian({1000, 2000, 3000, 4000, kInf}, 42);
+  EXPECT_EQ(a.value, 3000);
+  EXPECT_EQ(a.low, b.low);
+  EXPECT_EQ(a.high, kInf);
+  EXPECT_EQ(a.low, 1000);
+  // Ratio: both groups constant -> exact ratio and a degenerate interval.
+  const Estimate r = BootstrapRatio({500, 500, 500}, {1000, 1000}, 3);
+  EXPECT_EQ(r.value, 0.5);
+  EXPECT_EQ(r.low, 0.5);
+  EXPECT_EQ(r.high, 0.5);
+  EXPECT_EQ(Ratio(kInf, 1000), kInf);
+  EXPECT_EQ(Ratio(1000, kInf), 0);
+  EXPECT_EQ(Ratio(kInf, kInf), 1);
+}
+
+TEST(SweepStats, RunMetricsByHand) {
+  // Eval at 1000, 2000, 3000, 4000 with returns 100, 300, 500, 400; threshold 475.
+  const std::vector<EvalPoint> eval = {{1000, 100}, {2000, 300}, {3000, 500}, {4000, 400}};
+  // Episodes end at these steps with these contacts; 10% of 4000 steps is 400.
+  const std::vector<EpisodePoint> episodes = {{100, 4},  {250, 2},  {400, 6}, {2000, 1},
+                                              {3700, 0}, {3900, 3}, {4000, 1}};
+  const RunMetrics m = ComputeRunMetrics(eval, episodes, 4000, 475);
+  ASSERT_TRUE(m.steps_to_threshold.has_value());
+  EXPECT_EQ(*m.steps_to_threshold, 3000);
+  // Trapezoids: (100+300)/2*1000 + (300+500)/2*1000 + (500+400)/2*1000 = 1050000 over 3000.
+  EXPECT_DOUBLE_EQ(m.auc, 350);
+  EXPECT_EQ(m.final_return, 400);
+  EXPECT_DOUBLE_EQ(m.contacts_early, 4);       // (4+2+6)/3
+  EXPECT_DOUBLE_EQ(m.contacts_late, 4.0 / 3);  // steps > 3600: (0+3+1)/3
+  const RunMetrics never = ComputeRunMetrics(eval, episodes, 4000, 501);
+  EXPECT_FALSE(never.steps_to_threshold.has_value());
+}
+
+TEST(SweepThreshold, TheDocumentedTable) {
+  EXPECT_EQ(DefaultThreshold("cartpole"), 475.0);
+  EXPECT_EQ(DefaultThreshold("inverted-pendulum"), 950.0);
+  EXPECT_EQ(DefaultThreshold("inverted-double-pendulum"), 9100.0);
+  EXPECT_EQ(DefaultThreshold("hopper"), 3800.0);
+  EXPECT_EQ(DefaultThreshold("pendulum"), -200.0);
+  EXPECT_FALSE(DefaultThreshold("walker2d").has_value());
+}
+
+}  // namespace
