@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""Pooled comparisons for docs/reproduction.md: steps to threshold of the CartPole rings, all
+non-zero penalties of one ring pooled (5 penalties x 10 seeds = 50 runs), against the no-boundary
+baseline; the same statistics as `spotter report` (median, unreached = inf, 95% percentile
+bootstrap over runs, 10,000 resamples), with Python's own generator (seed 1).
+
+    python3 docs/reproduction/pooled.py sweeps/cartpole 475
+"""
+import csv, glob, json, math, random, sys
+
+root, threshold = sys.argv[1], float(sys.argv[2])
+runs = {}
+for d in glob.glob(f"{root}/*/*/"):
+    try:
+        s = json.load(open(d + "settings.json"))
+        open(d + "DONE").close()
+    except OSError:
+        continue
+    steps = math.inf
+    for row in csv.DictReader(open(d + "eval.csv")):
+        if float(row["mean_return"]) >= threshold:
+            steps = float(row["step"])
+            break
+    runs.setdefault(s["setting"], []).append(steps)
+
+def median(v):
+    v = sorted(v)
+    n = len(v)
+    return v[n // 2] if n % 2 else (v[n // 2 - 1] + v[n // 2]) / 2
+
+def ratio(a, b):
+    if math.isinf(a) and math.isinf(b): return 1.0
+    if math.isinf(b): return 0.0
+    return math.inf if math.isinf(a) else a / b
+
+rng = random.Random(1)
+def boot_ratio(a, b, n=10000):
+    stats = sorted(ratio(median(rng.choices(a, k=len(a))), median(rng.choices(b, k=len(b))))
+                   for _ in range(n))
+    return ratio(median(a), median(b)), stats[int(0.025 * n)], stats[math.ceil(0.975 * n) - 1]
+
+base = runs["no boundary"]
+print(f"no boundary: median {median(base):.0f} over {len(base)} runs")
+for limit in ["6", "8.4", "10.8"]:
+    pooled = [x for k, v in runs.items() if k.startswith(f"ring-angle limit={limit} ")
+              and not k.endswith("penalty=0") for x in v]
+    r, lo, hi = boot_ratio(pooled, base)
+    reached = sum(1 for x in pooled if not math.isinf(x))
+    print(f"limit {limit:>4}, penalties -5..-15 pooled: {reached}/{len(pooled)} reached, "
+          f"median {median(pooled):.0f}, ratio {r:.2f} [{lo:.2f}, {hi:.2f}]")
