@@ -11,24 +11,11 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 
 // Gymnasium's hopper.xml (coordinate="global"), MuJoCo world frame at qpos0 (x, z).
+// A link with this robot's joint damping (1) and armature (1), from hopper.xml's defaults.
 ode_support::LinkSpec Link(const char* name, ode_support::Vec2 from, ode_support::Vec2 to,
                            double radius, int parent, ode_support::Vec2 anchor, double lower,
                            double upper, double friction) {
-  ode_support::LinkSpec l;
-  l.name = name;
-  l.from = from;
-  l.to = to;
-  l.radius = radius;
-  l.parent = parent;
-  l.anchor = anchor;
-  l.axis = -1;
-  l.lower = lower;
-  l.upper = upper;
-  l.damping = 1;
-  l.armature = 1;
-  l.collides = true;
-  l.friction = friction;
-  return l;
+  return ode_support::LegLink(name, from, to, radius, parent, anchor, lower, upper, friction, 1, 1);
 }
 
 ode_support::LocomotionSpec Spec(const ParamValues& v) {

@@ -70,6 +70,28 @@ struct LinkSpec {
   double friction = 1;    ///< The geom's sliding friction.
 };
 
+/// A colliding capsule on a hinge about MuJoCo's (0, -1, 0), as the locomotion robots' links
+/// are (for the root, `parent` -1: the hinge fields are ignored).
+inline LinkSpec LegLink(const char* name, Vec2 from, Vec2 to, double radius, int parent,
+                        Vec2 anchor, double lower, double upper, double friction, double damping,
+                        double armature) {
+  LinkSpec l;
+  l.name = name;
+  l.from = from;
+  l.to = to;
+  l.radius = radius;
+  l.parent = parent;
+  l.anchor = anchor;
+  l.axis = -1;
+  l.lower = lower;
+  l.upper = upper;
+  l.damping = damping;
+  l.armature = armature;
+  l.collides = true;
+  l.friction = friction;
+  return l;
+}
+
 /// MuJoCo's soft-constraint parameters of a joint limit (solref = (timeconst, 1), solimp =
 /// (dmin, dmax, width)). In MuJoCo a violated limit gives the constrained acceleration
 /// (1 - d) a0 + d a_ref with a_ref = -B v - K d r, K = 1 / (dmax^2 tc^2), B = 2 / (dmax tc).

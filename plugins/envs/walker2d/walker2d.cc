@@ -10,24 +10,13 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 
 // Gymnasium's walker2d_v5.xml (coordinate="global"), MuJoCo world frame at qpos0 (x, z).
+// A link with this robot's joint damping (0.1) and armature (0.01), from walker2d_v5.xml's
+// defaults.
 ode_support::LinkSpec Link(const char* name, ode_support::Vec2 from, ode_support::Vec2 to,
                            double radius, int parent, ode_support::Vec2 anchor, double lower,
                            double upper, double friction) {
-  ode_support::LinkSpec l;
-  l.name = name;
-  l.from = from;
-  l.to = to;
-  l.radius = radius;
-  l.parent = parent;
-  l.anchor = anchor;
-  l.axis = -1;
-  l.lower = lower;
-  l.upper = upper;
-  l.damping = 0.1;
-  l.armature = 0.01;
-  l.collides = true;
-  l.friction = friction;
-  return l;
+  return ode_support::LegLink(name, from, to, radius, parent, anchor, lower, upper, friction, 0.1,
+                              0.01);
 }
 
 ode_support::LocomotionSpec Spec(const ParamValues& v) {
