@@ -337,7 +337,9 @@ SweepFile ParseSweepText(const std::string& text, const std::string& name) {
       if (!block.IsMap()) throw UsageError(who + " must be a mapping of keys to values");
       bool none = false;
       for (const auto& item : block) {
-        const std::string key = Dashed(item.first.as<std::string>());
+        // Train keys may be written with '_' (eval_every); a PREFIX.KEY is a plugin's key as is.
+        const std::string raw = item.first.as<std::string>();
+        const std::string key = IsSetKey(raw) ? raw : Dashed(raw);
         const std::string kwho = who + ": '" + key + "'";
         if (!IsScalarKey(key) && key != "intervention" && !IsSetKey(key)) {
           throw UsageError(who + ": key '" + item.first.as<std::string>() +

@@ -177,6 +177,37 @@ TEST(SweepGrid, ThePaperGridHas19SettingsAnd190Runs) {
   EXPECT_EQ(s.settings[18].label, "ring-angle limit=10.8 penalty=-15");
 }
 
+TEST(SweepGrid, BlockKeysKeepThePluginsUnderscores) {
+  // A plugin's key is spelled as the plugin spells it (max_grad_norm); a train key may be written
+  // either way (eval_every is eval-every).
+  const SweepFile s = ParseSweepText(R"(
+env: pendulum
+agent: ppo
+steps: 2048
+sweep:
+  seeds: 1
+  grid:
+    - agent.max_grad_norm: [0.5, 0]
+      agent.norm_reward: [true, false]
+      eval_every: 1024
+)",
+                                     "u.yaml");
+  ASSERT_EQ(s.settings.size(), 4u);
+  EXPECT_EQ(s.settings[1].config.sets.at("agent.max_grad_norm"), "0.5");
+  EXPECT_EQ(s.settings[1].config.sets.at("agent.norm_reward"), "false");
+  EXPECT_EQ(s.settings[1].config.sets.count("agent.max-grad-norm"), 0u);
+  EXPECT_EQ(s.settings[1].config.scalars.at("eval-every"), "1024");
+  EXPECT_EQ(s.settings[2].label, "agent.max_grad_norm=0 agent.norm_reward=true eval-every=1024");
+}
+
+TEST(SweepGrid, ThePendulumRaceStudyIsTheTwoByTwo) {
+  const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/ppo/pendulum-race.yaml");
+  EXPECT_EQ(s.settings.size(), 4u);
+  EXPECT_EQ(s.runs.size(), 160u);
+  EXPECT_EQ(s.settings[0].config.sets.at("agent.max_grad_norm"), "0.5");
+  EXPECT_EQ(s.settings[0].config.sets.at("agent.norm_reward"), "true");
+}
+
 TEST(SweepShard, ShardsAreDisjointAndCoverTheGrid) {
   const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
   for (int n = 1; n <= 7; ++n) {
