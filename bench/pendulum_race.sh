@@ -17,7 +17,9 @@
 #
 # It races twice: with the pendulum's closed-form dynamics (Gymnasium's equations, as RLtools
 # steps them), then on ODE (the plugin's default; about 0.25 s more of env stepping). Set
-# RACE_DYNAMICS="closed-form" (or "ode") to run one of them.
+# RACE_DYNAMICS="closed-form" (or "ode") to run one of them. Then, unless RACE_RLTOOLS=0, once
+# more in closed form with RLtools' own handling of the two details the config takes from
+# Spotter's continuous-control PPO (no gradient clipping, no reward scaling), for comparison.
 # Prints figures, asserts none.
 #
 #   bench/pendulum_race.sh [BUILD_DIR] [extra spotter train options...]
@@ -32,13 +34,13 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 config=configs/ppo/pendulum-race.yaml
 race() {
-local dynamics=$1
-shift
-echo "pendulum race: $config, env.dynamics=$dynamics, seeds 1-5, ${pin[*]:-no taskset}, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+local dynamics=$1 label=$2
+shift 2
+echo "pendulum race: $config, env.dynamics=$dynamics$label, seeds 1-5, ${pin[*]:-no taskset}, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '%-5s %9s %10s %10s %22s\n' seed "train s" "process s" "steps/s" "return (1000 episodes)"
 rows=()
 for seed in 1 2 3 4 5; do
-  run="$out/$dynamics-seed$seed"
+  run="$out/$dynamics${label:+-rltools}-seed$seed"
   start=$(date +%s.%N)
   "${pin[@]}" "$build/bin/spotter" train --config "$config" --seed "$seed" --out "$run" \
     --set env.dynamics="$dynamics" "$@" >"$run.log" 2>&1 || { cat "$run.log" >&2; exit 1; }
@@ -69,5 +71,9 @@ EOF
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 }
 for dynamics in ${RACE_DYNAMICS:-closed-form ode}; do
-  race "$dynamics" "$@"
+  race "$dynamics" "" "$@"
 done
+if [ "${RACE_RLTOOLS:-1}" != 0 ]; then
+  race closed-form ", agent.max_grad_norm=0, agent.norm_reward=false (RLtools' way)" \
+    --set agent.max_grad_norm=0 --set agent.norm_reward=false "$@"
+fi

@@ -21,47 +21,56 @@
 #                                         PPO loop's default and what the benchmark program
 #                                         src/rl/environments/pendulum/ppo/cpu/training.cpp uses;
 #                                         the pendulum PPO config next to it (cpu/config.h) takes
-#                                         PyTorch's 1e-8 (tried: median -183.5)
-#   clip_vloss false, max_grad_norm 0     RLtools: a plain squared-error value loss, no gradient clipping
-#   norm_reward false                     RLtools: no reward scaling
+#                                         PyTorch's 1e-8 (tried: median -168.2 over seeds 1-40)
+#   clip_vloss false                      RLtools: a plain squared-error value loss
+#   max_grad_norm 0.5, norm_reward true   not among the issue's settings, and not RLtools' (it
+#                                         clips no gradient and scales no reward): Spotter's
+#                                         continuous-control PPO, as in every other configs/ppo
+#                                         file (CleanRL's ppo_continuous_action): the global
+#                                         gradient norm clipped to 0.5, and rewards divided by
+#                                         the running std of the discounted return (clip 10).
+#                                         The evaluation return is the env's own reward either
+#                                         way. The sweep section below runs the 2 x 2 (numbers
+#                                         in plugins/agents/ppo/README.md)
 #   vf_coef 0.5                           RLtools steps the critic with the actor's Adam object
 #                                         (rl/algorithms/ppo/operations_generic.h, train()), each
 #                                         parameter with its own moments; with a per-element Adam
-#                                         and no gradient clipping the coefficient changes almost
-#                                         nothing (only against eps)
+#                                         the coefficient matters only through the gradient
+#                                         clip and eps
 #   eval: one evaluation at the end, 1000 deterministic episodes (the benchmark's 1000 episodes);
 #   the run's summary.json keeps its seconds apart (eval_seconds), and bench/pendulum_race.sh
 #   reports the training time without them.
-# Where Spotter still differs, each tried as an agent option over seeds 1 to 5 against the median
-# -181.7 of this file (closed-form dynamics; plugins/agents/ppo/README.md has the table), and
-# kept at Spotter's default because none reached RLtools' -172:
+# Where Spotter's PPO still differs from RLtools', each tried as an agent option over seeds 1 to
+# 40 (closed-form dynamics; medians of the final 1000-episode return; this file: -166.5, and
+# -176.4 without the clip and the reward scaling; plugins/agents/ppo/README.md has the table) and
+# kept at Spotter's default, as none helps:
 #   observation statistics      Gymnasium's, updated at every step. RLtools fixes them after one
 #                               warm-up rollout (rl/algorithms/ppo/loop/core/config.h:
 #                               OBSERVATION_NORMALIZATION_WARMUP_STEPS 1, NORMALIZE_OBSERVATIONS_
-#                               CONTINUOUSLY false): agent.norm_obs_stats=warmup -194.5 (-193.0
-#                               with 4096 more steps, as RLtools), first_rollout -192.5
+#                               CONTINUOUSLY false): agent.norm_obs_stats=warmup -174.9,
+#                               first_rollout -174.5
 #   initialization              CleanRL's orthogonal. RLtools: nn/layers/dense KaimingUniform
 #                               (legacy), torch.nn.Linear's U(+-1/sqrt(fan_in)): agent.init=uniform
-#                               -181.4
+#                               -170.5
 #   Adam's bias corrections     torch's. RLtools' PPO train() steps actor and critic with one Adam
 #                               whose age counts both (rl/algorithms/ppo/operations_generic.h,
-#                               nn/optimizers/adam): agent.adam_bias_correction=rltools -181.8;
-#                               with init uniform -180.9; with all of the above -185.2 to -188.2
+#                               nn/optimizers/adam): agent.adam_bias_correction=rltools -167.3
 #   advantage normalization     per minibatch, as RLtools (its BATCH_SIZE is the minibatch;
 #                               population std + 1e-8 there, unbiased std here): nothing to change
 #   actions                     in torque units: RLtools' pendulum scales a [-1, 1] action by
-#                               max_torque 2, so its std 2.0 is 4 N m here (ln 4 for init_log_std
-#                               made no difference: median -183.5 against -184.4). Its reward also
-#                               charges the unclamped action (rl/environments/pendulum/
-#                               operations_generic.h), Gymnasium's the clipped torque: an env
-#                               difference
+#                               max_torque 2, so its std 2.0 is 4 N m here (init_log_std ln 4:
+#                               -170.4). Its reward also charges the unclamped action
+#                               (rl/environments/pendulum/operations_generic.h), Gymnasium's the
+#                               clipped torque: an env difference
 #   truncation                  bootstrapped from the final observation; RLtools gives the
-#                               truncated step advantage 0 (estimate_generalized_advantages)
+#                               truncated step advantage 0 (estimate_generalized_advantages):
+#                               tried by hand, -168.2
 # (These settings are those of src/rl/environments/pendulum/ppo/cpu/config.h. The benchmark
 # program cpu/training.cpp, MEDIUM mode, in the version read (a6ff4384), sets the same sizes but
 # does not override INITIAL_ACTION_STD or NORMALIZE_OBSERVATIONS, whose PPO defaults are 0.5 and
-# off; not tried, as issue 8 fixes std 2.0 and normalization on.)
-description: PPO on pendulum with RLtools' benchmark settings (4 envs x 1024 steps, 75 iterations, minibatch 256, 2 epochs)
+# off; issue 8 fixes std 2.0 and normalization on. Tried without the clip and the reward scaling
+# (init_log_std 0, the 0.5 in torque units, and norm_obs false): -186.2 over seeds 1-40.)
+description: PPO on pendulum with RLtools' benchmark settings (4 envs x 1024 steps, 75 iterations, minibatch 256, 2 epochs), with Spotter's gradient clip and reward scaling
 env: pendulum
 agent: ppo
 steps: 307200
@@ -81,11 +90,20 @@ set:
   agent.clip_vloss: false
   agent.ent_coef: 0
   agent.vf_coef: 0.5
-  agent.max_grad_norm: 0
+  agent.max_grad_norm: 0.5
   agent.adam_eps: 1e-7
   agent.norm_adv: true
   agent.norm_obs: true
-  agent.norm_reward: false
+  agent.norm_reward: true
   agent.init_log_std: 0.6931471805599453
   agent.hidden_sizes: "64,64"
   agent.activation: relu
+# The seed study of the two choices that are not the issue's: `spotter sweep
+# configs/ppo/pendulum-race.yaml --jobs 2 --out sweeps/pendulum-race` runs the 2 x 2 of them for
+# seeds 1 to 40 (160 runs), `spotter report sweeps/pendulum-race --out reports/pendulum-race`
+# gives each setting's median final return with its interval. `spotter train` ignores this part.
+sweep:
+  seeds: 40
+  grid:
+    - agent.max_grad_norm: [0.5, 0]
+      agent.norm_reward: [true, false]
