@@ -505,18 +505,21 @@ int RunReport(const std::vector<std::string>& args) {
        << ": mean evaluation return over seeds, band +-1 sd clipped to the seeds' range.\n"
        << "set terminal pngcairo size " << 560 * cols << "," << 420 * rows
        << " font 'Sans,10'\nset output " << Quoted(png_tmp) << "\n"
+       << "set termoption noenhanced\n"  // labels as written: '_' is no subscript
        << "set datafile separator ' '\nset key bottom right font ',8'\n"
        << "set xlabel 'env steps'\nset format x '%.0s%c'\nset ylabel 'evaluation return (no "
           "boundary)'\n"
-       << "set grid\nset style fill transparent solid 0.15 noborder\n"
+       << "set xrange [0:*]\nset grid\nset style fill transparent solid 0.15 noborder\n"
        << "set multiplot layout " << rows << "," << cols << " title "
-       << Quoted(env +
-                 ": evaluation return against env steps (mean over seeds; band: +-1 sd, "
-                 "within the seeds' range)")
+       << Quoted(env + ": mean evaluation return over seeds; band +-1 sd, within their range")
        << "\n";
     const std::string dat_path = (fs::path(out) / (base + ".dat")).string();
     static const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                     "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
+    // The baseline is drawn black against the boundary settings; a sweep of baselines only (a
+    // study without boundaries) gives each setting its own colour.
+    const bool only_baselines =
+        std::all_of(drawn.begin(), drawn.end(), [](const Group* g) { return g->baseline; });
     for (const auto& panel : panels) {
       gp << "set title " << Quoted(panel.empty() ? env : panel) << "\n";
       std::vector<std::string> fills, lines;
@@ -528,12 +531,13 @@ int RunReport(const std::vector<std::string>& args) {
         if (!g->baseline && !panel.empty() && name.rfind(panel + " ", 0) == 0) {
           name = name.substr(panel.size() + 1);
         }
-        const std::string rgb = g->baseline ? "#000000" : kColors[color++ % 10];
+        const bool black = g->baseline && !only_baselines;
+        const std::string rgb = black ? "#000000" : kColors[color++ % 10];
         fills.push_back("'" + dat_path + "' index " + std::to_string(k) +
                         " using 1:3:4 with filledcurves lc rgb '" + rgb + "' notitle");
         lines.push_back("'" + dat_path + "' index " + std::to_string(k) +
-                        " using 1:2 with lines lw " + (g->baseline ? "2.5" : "1.5") + " lc rgb '" +
-                        rgb + "' title " +
+                        " using 1:2 with linespoints pt 7 ps 0.4 lw " + (black ? "2.5" : "1.5") +
+                        " lc rgb '" + rgb + "' title " +
                         Quoted(name + " (" + std::to_string(g->runs.size()) + ")"));
       }
       gp << "plot ";
