@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
-"""Pooled comparisons for docs/reproduction.md: steps to threshold of the CartPole rings, all
-non-zero penalties of one ring pooled (5 penalties x 10 seeds = 50 runs), against the no-boundary
-baseline; the same statistics as `spotter report` (median, unreached = inf, 95% percentile
-bootstrap over runs, 10,000 resamples), with Python's own generator (seed 1).
+"""Pooled comparisons for docs/reproduction.md: steps to threshold of each panel of a sweep (a
+ring or a limit: the settings that differ only in their penalty), its non-zero penalties pooled
+(CartPole: 5 penalties x 10 seeds = 50 runs), against the no-boundary baseline; the same
+statistics as `spotter report` (median, unreached = inf, 95% percentile bootstrap over runs,
+10,000 resamples), with Python's own generator (seed 1).
 
     python3 docs/reproduction/pooled.py sweeps/cartpole 475
+    python3 docs/reproduction/pooled.py sweeps/inverted-double-pendulum 9100
 """
 import csv, glob, json, math, random, sys
 
 root, threshold = sys.argv[1], float(sys.argv[2])
-runs = {}
+runs, panels = {}, {}
 for d in glob.glob(f"{root}/*/*/"):
     try:
         s = json.load(open(d + "settings.json"))
@@ -22,6 +24,8 @@ for d in glob.glob(f"{root}/*/*/"):
             steps = float(row["step"])
             break
     runs.setdefault(s["setting"], []).append(steps)
+    if not s["baseline"] and not s["setting"].endswith(" penalty=0"):
+        panels.setdefault(s["panel"], (s["setting_index"], []))[1].append(steps)
 
 def median(v):
     v = sorted(v)
@@ -41,10 +45,8 @@ def boot_ratio(a, b, n=10000):
 
 base = runs["no boundary"]
 print(f"no boundary: median {median(base):.0f} over {len(base)} runs")
-for limit in ["6", "8.4", "10.8"]:
-    pooled = [x for k, v in runs.items() if k.startswith(f"ring-angle limit={limit} ")
-              and not k.endswith("penalty=0") for x in v]
+for panel, (_, pooled) in sorted(panels.items(), key=lambda kv: kv[1][0]):
     r, lo, hi = boot_ratio(pooled, base)
     reached = sum(1 for x in pooled if not math.isinf(x))
-    print(f"limit {limit:>4}, penalties -5..-15 pooled: {reached}/{len(pooled)} reached, "
+    print(f"{panel}, non-zero penalties pooled: {reached}/{len(pooled)} reached, "
           f"median {median(pooled):.0f}, ratio {r:.2f} [{lo:.2f}, {hi:.2f}]")
