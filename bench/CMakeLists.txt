@@ -20,3 +20,19 @@ add_executable(env_bench env_bench.cc)
 target_link_libraries(env_bench PRIVATE spotter_core spotter_warnings)
 target_compile_options(env_bench PRIVATE -O2)
 add_dependencies(env_bench ${bench_plugins})
+
+# ode_step_bench: the cost of one ODE step for one body on one hinge, with every step setting ODE
+# offers, against the closed-form update: the floor under any ODE-stepped env.
+add_executable(ode_step_bench ode_step_bench.cc)
+target_link_libraries(ode_step_bench PRIVATE PkgConfig::ODE spotter_warnings)
+target_compile_options(ode_step_bench PRIVATE -O2)
+if(SPOTTER_BUILD_TESTS)
+  # It runs and prints every mode (a smoke test: no timing is checked), and refuses bad input.
+  add_test(NAME bench.ode_step_bench COMMAND ode_step_bench --steps 2000 --repeats 1)
+  set_tests_properties(bench.ode_step_bench PROPERTIES PASS_REGULAR_EXPRESSION
+                       "quickstep .*us/step.*\nclosed-form .*us/step")
+  add_test(NAME bench.ode_step_bench.bad-steps
+           COMMAND sh -c "\"$0\" --steps 0 2>&1; echo rc=$?" $<TARGET_FILE:ode_step_bench>)
+  set_tests_properties(bench.ode_step_bench.bad-steps PROPERTIES PASS_REGULAR_EXPRESSION
+                       "--steps must be a positive integer, got '0'\nrc=2")
+endif()
