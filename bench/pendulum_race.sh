@@ -16,10 +16,11 @@
 # the machine's load average before and after: wall times on a busy machine are not comparable.
 #
 # It races twice: with the pendulum's closed-form dynamics (Gymnasium's equations, as RLtools
-# steps them), then on ODE (the plugin's default; about 0.25 s more of env stepping). Set
-# RACE_DYNAMICS="closed-form" (or "ode") to run one of them. Then, unless RACE_RLTOOLS=0, once
-# more in closed form with RLtools' own handling of the two details the config takes from
-# Spotter's continuous-control PPO (no gradient clipping, no reward scaling), for comparison.
+# steps them), then on ODE (the plugin's default; 0.3 to 0.5 s more of env stepping, as ODE's
+# dWorldStep costs about 1 us a step). Set RACE_DYNAMICS="closed-form" (or "ode") to run one of
+# them. Then, unless RACE_RLTOOLS=0, once more in closed form with RLtools' own handling of the
+# two details the config takes from Spotter's continuous-control PPO (no gradient clipping, no
+# reward scaling), for comparison.
 # Prints figures, asserts none.
 #
 #   bench/pendulum_race.sh [BUILD_DIR] [extra spotter train options...]
