@@ -21,6 +21,12 @@
 # past -1 rad at 1.0-1.17 m (random actions), which no height floor touches: the boundary helps
 # once the agent stops tipping over and starts falling down.
 # The high side stays open: leaving through 2.0 m (a jump) is not the failure being guarded.
+# The floors all hindered (docs/reproduction.md), so the grid also holds the other natural
+# boundary, the one that guards those early pitch failures: a band on torso_angle at +-0.25, +-0.5
+# and +-0.75 rad (Hopper's 25%, 50% and 75% of the way to failure), with the same penalties and
+# intervention (the torso's pitch put 0.01 rad inside the band, then zero-velocity):
+#   spotter train --config configs/paper/walker2d.yaml --set boundary.signal=torso_angle \
+#       --set boundary.low=-0.5 --set boundary.high=0.5 --seed 1 --out runs/paper/walk-pitch-0.5
 #
 # As a train config this file runs one setting, 0.9 m with -3 (the middle height, about Hopper's
 # best fraction of the way to failure, and a penalty of about one step's reward with a minus
@@ -32,9 +38,10 @@
 # and the baseline (the same agent without the boundary):
 #   spotter train --config configs/ppo/walker2d.yaml --seed 1 --out runs/paper/walk-none-s1
 # The agent is configs/ppo/walker2d.yaml's (CleanRL's ppo_continuous_action.py), 1M steps per
-# run as CleanRL's benchmark, 5 seeds per setting (16 settings). The `sweep` section lists the
-# whole grid for `spotter sweep`; train ignores it.
-description: a Walker2d boundary grid after the paper's (torso-height floors x penalties, nudge + zero-velocity), PPO with CleanRL's continuous settings
+# run as CleanRL's benchmark, 5 seeds per setting (31 settings: the baseline, 15 floors, 15
+# torso-pitch bands). The `sweep` section lists the whole grid for `spotter sweep`; train ignores
+# it.
+description: a Walker2d boundary grid after the paper's (torso-height floors and torso-pitch bands x penalties, nudge + zero-velocity), PPO with CleanRL's continuous settings
 env: walker2d
 agent: ppo
 boundary: height-band
@@ -76,4 +83,22 @@ sweep:
     - boundary: height-band
       boundary.low: [0.85, 0.9, 0.95]
       boundary.high: inf
+      boundary.penalty: [0, -3, -5, -7, -10]
+    # The torso-pitch bands (added after the floors, which all hindered: docs/reproduction.md):
+    # height-band on torso_angle at +-0.25, +-0.5 and +-0.75 rad, Hopper's 25%, 50% and 75% of the
+    # way to failure (the episode ends past +-1 rad), the same penalties and intervention.
+    - boundary: height-band
+      boundary.signal: torso_angle
+      boundary.low: -0.25
+      boundary.high: 0.25
+      boundary.penalty: [0, -3, -5, -7, -10]
+    - boundary: height-band
+      boundary.signal: torso_angle
+      boundary.low: -0.5
+      boundary.high: 0.5
+      boundary.penalty: [0, -3, -5, -7, -10]
+    - boundary: height-band
+      boundary.signal: torso_angle
+      boundary.low: -0.75
+      boundary.high: 0.75
       boundary.penalty: [0, -3, -5, -7, -10]
