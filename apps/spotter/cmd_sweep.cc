@@ -1,4 +1,4 @@
-// spotter sweep FILE.yaml [--jobs N] [--shard I/N] [--out DIR] [--list]
+// spotter sweep FILE.yaml [--jobs N] [--shard I/N] [--out DIR] [--seeds N] [--list]
 //
 // Runs every (setting, seed) of a sweep file's grid that belongs to this process's slice, each in
 // its own folder DIR/ENV/ID (ID: a stable hash of the run's resolved configuration), `--jobs` at a
@@ -309,7 +309,7 @@ struct Child {
 
 int RunSweep(const std::vector<std::string>& args) {
   CommonOptions common;
-  std::string file, shard_text, out;
+  std::string file, shard_text, out, seeds_text;
   int jobs = 1;
   bool list = false;
   po::options_description desc("options");
@@ -318,6 +318,8 @@ int RunSweep(const std::vector<std::string>& args) {
       "shard", po::value(&shard_text),
       "run slice I/N of the grid only (default: the MPI rank and the Slurm array task, if any)")(
       "out", po::value(&out), "output folder (default sweeps/NAME, NAME the file's stem)")(
+      "seeds", po::value(&seeds_text),
+      "seeds instead of the file's sweep.seeds: a count N (seeds 1..N) or a list such as 11,12")(
       "list", po::bool_switch(&list),
       "print the runs in order (index, shard, env, id, seed, setting) and exit");
   AddCommonOptions(desc, common);
@@ -325,15 +327,18 @@ int RunSweep(const std::vector<std::string>& args) {
   positional.add("file", 1);
   po::variables_map vm;
   if (Parse(args, desc,
-            "usage: spotter sweep FILE.yaml [--jobs N] [--shard I/N] [--out DIR] [--list]", vm,
-            &positional)) {
+            "usage: spotter sweep FILE.yaml [--jobs N] [--shard I/N] [--out DIR] [--seeds N] "
+            "[--list]",
+            vm, &positional)) {
     return 0;
   }
   if (file.empty()) throw UsageError("no sweep file given; usage: spotter sweep FILE.yaml");
   if (jobs < 1 || jobs > 1024) {
     throw UsageError("--jobs " + std::to_string(jobs) + " is out of range; allowed: 1 to 1024");
   }
-  const SweepFile sweep = sweep::LoadSweepFile(file);
+  SweepFile loaded = sweep::LoadSweepFile(file);
+  if (vm.count("seeds")) sweep::SetSeeds(loaded, seeds_text);
+  const SweepFile& sweep = loaded;
   if (out.empty()) out = "sweeps/" + fs::path(file).stem().string();
   MpiSession mpi;
   const Slice slice = ChooseSlice(shard_text, mpi);

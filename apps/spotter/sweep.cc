@@ -133,6 +133,21 @@ std::vector<std::uint64_t> ReadSeeds(const YAML::Node& node, const std::string& 
   return seeds;
 }
 
+/// The runs: seeds outermost, settings within a seed (docs/sweeps.md).
+void EnumerateRuns(SweepFile& s) {
+  s.runs.clear();
+  for (const auto seed : s.seeds) {
+    for (const auto& setting : s.settings) {
+      Run r;
+      r.index = s.runs.size();
+      r.setting = setting.index;
+      r.seed = seed;
+      r.id = ConfigId(setting.config, seed);
+      s.runs.push_back(r);
+    }
+  }
+}
+
 }  // namespace
 
 std::string NormalizeValue(const std::string& text) {
@@ -427,17 +442,20 @@ SweepFile ParseSweepText(const std::string& text, const std::string& name) {
       if (k < 0) break;
     }
   }
-  for (const auto seed : s.seeds) {
-    for (const auto& setting : s.settings) {
-      Run r;
-      r.index = s.runs.size();
-      r.setting = setting.index;
-      r.seed = seed;
-      r.id = ConfigId(setting.config, seed);
-      s.runs.push_back(r);
-    }
-  }
+  EnumerateRuns(s);
   return s;
+}
+
+void SetSeeds(SweepFile& s, const std::string& text) {
+  // A count is a YAML scalar, a comma list a YAML sequence: the file's own grammar.
+  YAML::Node node;
+  try {
+    node = YAML::Load(text.find(',') == std::string::npos ? text : "[" + text + "]");
+  } catch (const YAML::Exception&) {
+    node = YAML::Node(text);
+  }
+  s.seeds = ReadSeeds(node, "--seeds");
+  EnumerateRuns(s);
 }
 
 Shard ParseShard(const std::string& text) {

@@ -74,6 +74,10 @@ struct SweepFile {
 SweepFile LoadSweepFile(const std::filesystem::path& file);
 /// The same, from YAML text (`name` is used in messages).
 SweepFile ParseSweepText(const std::string& text, const std::string& name);
+/// Replaces the file's seeds with `text` (`spotter sweep --seeds`: a count N for seeds 1..N or a
+/// comma list such as "11,12,13") and enumerates the runs again. A run keeps its id whatever the
+/// seed list, so seeds added to a finished sweep run alone. @throws cli::UsageError.
+void SetSeeds(SweepFile& s, const std::string& text);
 
 /// Normalized text of a YAML scalar: integers as plain digits, other numbers as the shortest
 /// round-trip text ("2.5e-4" -> "0.00025"), anything else unchanged.

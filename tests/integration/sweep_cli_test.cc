@@ -109,6 +109,19 @@ TEST(Sweep, RunsTheGridIntoHashedFoldersAndSkipsWhatIsDone) {
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_THAT(again.out, HasSubstr("6/6 complete (6 finished earlier, 0 now"));
   for (const auto& [id, run] : runs) EXPECT_EQ(Attempts(run).size(), 1u) << run;
+  // One more seed from the command line: only its 3 runs run, the 6 are kept as they are.
+  const auto more = Spotter("sweep '" + (dir / "tiny.yaml").string() + "' --seeds 3 --out '" +
+                            out.string() + "'");
+  ASSERT_EQ(more.code, 0) << more.err;
+  EXPECT_THAT(more.err, HasSubstr("3 settings x 3 seeds = 9 runs"));
+  EXPECT_THAT(more.out, HasSubstr("9/9 complete (6 finished earlier, 3 now"));
+  EXPECT_EQ(RunFolders(out).size(), 9u);
+  for (const auto& [id, run] : runs) EXPECT_EQ(Attempts(run).size(), 1u) << run;
+  const auto bad = Spotter("sweep '" + (dir / "tiny.yaml").string() + "' --seeds 0 --out '" +
+                           out.string() + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--seeds = 0 is out of range; allowed: 1 to 100000"));
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
 }
 
 TEST(Sweep, ShardsSplitTheGridAndTheReportMergesThem) {

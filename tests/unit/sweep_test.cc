@@ -208,6 +208,39 @@ TEST(SweepGrid, ThePendulumRaceStudyIsTheTwoByTwo) {
   EXPECT_EQ(s.settings[0].config.sets.at("agent.norm_reward"), "true");
 }
 
+TEST(SweepSeeds, MoreSeedsKeepTheRunsAlreadyThere) {
+  // --seeds 30 on the paper's 10-seed grid: the first 190 runs are the file's own, same ids in
+  // the same order, so a finished sweep runs only the 380 new ones.
+  const SweepFile ten = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
+  SweepFile thirty = ten;
+  SetSeeds(thirty, "30");
+  ASSERT_EQ(thirty.runs.size(), 570u);
+  for (std::size_t i = 0; i < ten.runs.size(); ++i) {
+    EXPECT_EQ(thirty.runs[i].id, ten.runs[i].id) << i;
+    EXPECT_EQ(thirty.runs[i].index, i);
+  }
+  EXPECT_EQ(thirty.runs[569].seed, 30u);
+  SweepFile listed = ten;
+  SetSeeds(listed, "11,12");
+  ASSERT_EQ(listed.runs.size(), 38u);
+  EXPECT_EQ(listed.runs[0].seed, 11u);
+  EXPECT_EQ(listed.runs[0].id, thirty.runs[190].id);
+  EXPECT_EQ(listed.runs[0].index, 0u);
+}
+
+TEST(SweepSeeds, BadSeedsNameTheOptionAndWhatIsAllowed) {
+  SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
+  for (const char* bad : {"0", "abc", "-3", "1,1", "[1", "2.5"}) {
+    try {
+      SetSeeds(s, bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const spotter::cli::UsageError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("--seeds")) << bad;
+    }
+  }
+  EXPECT_EQ(s.runs.size(), 190u);  // a refused list leaves the file's seeds
+}
+
 TEST(SweepShard, ShardsAreDisjointAndCoverTheGrid) {
   const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
   for (int n = 1; n <= 7; ++n) {
