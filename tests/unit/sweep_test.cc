@@ -234,8 +234,8 @@ TEST(SweepSeeds, BadSeedsNameTheOptionAndWhatIsAllowed) {
     try {
       SetSeeds(s, bad);
       ADD_FAILURE() << bad << " was accepted";
-    } catch (const spotter::cli::UsageError& e) {
-      EXPECT_THAT(e.what(), ::testing::HasSubstr("--seeds")) << bad;
+    } catch (const UsageError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--seeds")) << bad;
     }
   }
   EXPECT_EQ(s.runs.size(), 190u);  // a refused list leaves the file's seeds
