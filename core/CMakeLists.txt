@@ -6,6 +6,7 @@ add_library(spotter_core SHARED
   src/io.cc
   src/params.cc
   src/registry.cc
+  src/run_episode.cc
   src/space.cc
   src/trainer.cc)
 add_library(Spotter::core ALIAS spotter_core)
