@@ -5,7 +5,7 @@
 # mean task return of the last 10 training episodes (episodes.csv; what CleanRL reports), the
 # wall seconds and env steps/s of the whole training (updates and evaluations included); then
 # per env the medians over seeds next to CleanRL's PPO reference (ppo_continuous_action.py on the
-# MuJoCo v4 envs, shared/ENVS.md 8.3). Prints figures, asserts none.
+# MuJoCo v4 envs, docs/envs.md section 9). Prints figures, asserts none.
 #
 #   bench/ppo_envs.sh [BUILD_DIR] [STEPS] [SEEDS] [ENVS] [OUT_DIR]
 #

@@ -1,6 +1,6 @@
 # PPO on InvertedDoublePendulum-v5 (ODE port, plugins/envs/inverted-double-pendulum).
 # Every agent value is CleanRL's ppo_continuous_action.py default (vwxyzjn/cleanrl, the script its
-# MuJoCo benchmark ran, shared/ENVS.md section 8.3): 1 env x 2048 steps, 10 epochs x 32
+# MuJoCo benchmark ran, docs/envs.md section 9): 1 env x 2048 steps, 10 epochs x 32
 # minibatches (64 samples), Adam lr 3e-4 annealed linearly to 0, gamma 0.99, GAE lambda 0.95,
 # clip 0.2 (value loss clipped too), entropy 0, value coefficient 0.5, gradient norm 0.5,
 # advantages normalized per minibatch, no KL stop, separate 64-64 tanh actor and critic with a
@@ -8,10 +8,10 @@
 # and NormalizeReward(gamma) (clip 10) are the agent's norm_obs and norm_reward. ClipAction is
 # the agent's own clipping of Box samples. backend eigen is Spotter's (same algorithm as torch).
 # The reference is CleanRL's ppo_continuous_action_8M run (the same script and settings for 8M
-# steps, ENVS.md 8.3): 5626.22 +- 289.23 over 10 seeds, hence steps 8,000,000 here (override
-# with --steps). The zoo's InvertedDoublePendulum-v2 settings (128-step rollouts, gamma 0.98)
-# have no MuJoCo benchmark entry. Evaluation (deterministic, 10 episodes) every 100,000 steps is
-# Spotter's, not CleanRL's: CleanRL reports its stochastic training episodes.
+# steps, docs/envs.md section 9): 5626.22 +- 289.23 over 10 seeds, hence steps 8,000,000 here
+# (override with --steps). The zoo's InvertedDoublePendulum-v2 settings (128-step rollouts, gamma
+# 0.98) have no MuJoCo benchmark entry. Evaluation (deterministic, 10 episodes) every 100,000 steps
+# is Spotter's, not CleanRL's: CleanRL reports its stochastic training episodes.
 description: PPO on inverted-double-pendulum with CleanRL's ppo_continuous_action.py settings (1 env x 2048 steps, 10 epochs x 32 minibatches)
 env: inverted-double-pendulum
 agent: ppo

@@ -1,16 +1,16 @@
 # PPO on InvertedPendulum-v5 (ODE port, plugins/envs/inverted-pendulum).
 # Every agent value is CleanRL's ppo_continuous_action.py default (vwxyzjn/cleanrl, the script its
-# MuJoCo benchmark ran, shared/ENVS.md section 8.3): 1 env x 2048 steps, 10 epochs x 32
+# MuJoCo benchmark ran, docs/envs.md section 9): 1 env x 2048 steps, 10 epochs x 32
 # minibatches (64 samples), Adam lr 3e-4 annealed linearly to 0, gamma 0.99, GAE lambda 0.95,
 # clip 0.2 (value loss clipped too), entropy 0, value coefficient 0.5, gradient norm 0.5,
 # advantages normalized per minibatch, no KL stop, separate 64-64 tanh actor and critic with a
 # state-independent log-std starting at 0. CleanRL's wrappers NormalizeObservation (clip 10)
 # and NormalizeReward(gamma) (clip 10) are the agent's norm_obs and norm_reward. ClipAction is
 # the agent's own clipping of Box samples. backend eigen is Spotter's (same algorithm as torch).
-# The zoo's InvertedPendulum-v2 settings (ENVS.md 8.1: 32-step rollouts, gamma 0.999) have no
-# benchmark figure to beat CleanRL's 963.09 +- 22.20 at 1M steps (3 seeds), the reference here.
-# Evaluation (deterministic, 10 episodes) every 20,000 steps is Spotter's, not CleanRL's: CleanRL
-# reports the returns of its stochastic training episodes.
+# The zoo's InvertedPendulum-v2 settings (docs/envs.md section 9: 32-step rollouts, gamma 0.999)
+# have no benchmark figure to beat CleanRL's 963.09 +- 22.20 at 1M steps (3 seeds), the reference
+# here. Evaluation (deterministic, 10 episodes) every 20,000 steps is Spotter's, not CleanRL's:
+# CleanRL reports the returns of its stochastic training episodes.
 description: PPO on inverted-pendulum with CleanRL's ppo_continuous_action.py settings (1 env x 2048 steps, 10 epochs x 32 minibatches)
 env: inverted-pendulum
 agent: ppo

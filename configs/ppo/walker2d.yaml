@@ -1,16 +1,16 @@
 # PPO on Walker2d-v5 (ODE port, plugins/envs/walker2d).
 # Every agent value is CleanRL's ppo_continuous_action.py default (vwxyzjn/cleanrl, the script its
-# MuJoCo benchmark ran, shared/ENVS.md section 8.3): 1 env x 2048 steps, 10 epochs x 32
+# MuJoCo benchmark ran, docs/envs.md section 9): 1 env x 2048 steps, 10 epochs x 32
 # minibatches (64 samples), Adam lr 3e-4 annealed linearly to 0, gamma 0.99, GAE lambda 0.95,
 # clip 0.2 (value loss clipped too), entropy 0, value coefficient 0.5, gradient norm 0.5,
 # advantages normalized per minibatch, no KL stop, separate 64-64 tanh actor and critic with a
 # state-independent log-std starting at 0. CleanRL's wrappers NormalizeObservation (clip 10)
 # and NormalizeReward(gamma) (clip 10) are the agent's norm_obs and norm_reward. ClipAction is
 # the agent's own clipping of Box samples. backend eigen is Spotter's (same algorithm as torch).
-# The zoo's Walker2d-v4 settings (ENVS.md 8.1: 512-step rollouts x 20 epochs, lr 5e-5 constant,
-# clip 0.1) show 3478.8 +- 821.7 for one agent, against CleanRL's 2287.95 +- 571.78 over 3 seeds
-# at 1M steps; one agent is no evidence of a better setting (the zoo file itself warns), and it
-# takes four times CleanRL's gradient steps per env step, so CleanRL's, which is the reference
+# The zoo's Walker2d-v4 settings (docs/envs.md section 9: 512-step rollouts x 20 epochs, lr 5e-5
+# constant, clip 0.1) show 3478.8 +- 821.7 for one agent, against CleanRL's 2287.95 +- 571.78 over 3
+# seeds at 1M steps; one agent is no evidence of a better setting (the zoo file itself warns), and
+# it takes four times CleanRL's gradient steps per env step, so CleanRL's, which is the reference
 # here. Evaluation (deterministic, 10 episodes) every 20,000 steps is Spotter's, not CleanRL's.
 description: PPO on walker2d with CleanRL's ppo_continuous_action.py settings (1 env x 2048 steps, 10 epochs x 32 minibatches)
 env: walker2d
