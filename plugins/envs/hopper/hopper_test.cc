@@ -1,6 +1,6 @@
 // Tests of the hopper env, loaded as the real plugin through the registry. The geometry used
 // for the checks (link lengths, the foot's extent) is Gymnasium's hopper.xml written out here
-// (ENVS.md section 4), not taken from the plugin.
+// (docs/envs.md section 6), not taken from the plugin.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -171,9 +171,9 @@ TEST(Hopper, StandsOnTheFloorWithMujocosPenetration) {
   EXPECT_LT(std::abs(q.vel[1]), 1e-3);
 }
 
-// ENVS.md section 10's friction check, as a velocity: the env takes no external force, so the
-// settled hopper is given a horizontal speed of 0.3 m/s as a whole. With ODE's friction pyramid
-// (mu = 2 times the normal force) the foot stops within a few milliseconds, sliding about
+// The friction check of docs/envs.md section 8, as a velocity: the env takes no external force,
+// so the settled hopper is given a horizontal speed of 0.3 m/s as a whole. With ODE's friction
+// pyramid (mu = 2 times the normal force) the foot stops within a few milliseconds, sliding about
 // v^2 / (2 mu g) = 2.3 mm; with mu read as a force limit in newtons (no dContactApprox1) it
 // would slide on at about 0.3 m/s, 24 mm in 0.08 s.
 TEST(Hopper, FootDoesNotSlideUnderASmallPush) {

@@ -1,6 +1,6 @@
 // Tests of the inverted-double-pendulum env, loaded as the real plugin through the registry.
 // The physical checks use the constants of Gymnasium's inverted_double_pendulum.xml written out
-// here (ENVS.md section 3), not taken from the plugin.
+// here (docs/envs.md section 5), not taken from the plugin.
 #include <gtest/gtest.h>
 
 #include <cmath>

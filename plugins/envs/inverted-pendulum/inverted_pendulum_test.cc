@@ -1,6 +1,6 @@
 // Tests of the inverted-pendulum env, loaded as the real plugin through the registry. The
 // physical checks use the constants of Gymnasium's inverted_pendulum.xml written out here (from
-// ENVS.md section 2), not taken from the plugin.
+// docs/envs.md section 4), not taken from the plugin.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -38,8 +38,8 @@ ModelSpec Pivot(double armature) {
 }
 
 // MuJoCo adds the armature to the joint's diagonal of the mass matrix: a torque tau accelerates
-// the joint by tau / (I + armature). The pole (ENVS.md 3: m = 4.19873858 kg, I = 0.15497067 about
-// its centre) has I = 0.15497067 + m 0.3^2 about the pivot.
+// the joint by tau / (I + armature). The pole (docs/envs.md section 5: m = 4.19873858 kg,
+// I = 0.15497067 about its centre) has I = 0.15497067 + m 0.3^2 about the pivot.
 TEST(PlanarModel, ArmatureIsReflectedInertiaOnTheJoint) {
   const double inertia = 0.15497067 + 4.19873858 * 0.09;
   for (double armature : {0.0, 0.01, 1.0}) {
@@ -82,8 +82,9 @@ TEST(PlanarModel, ForwardKinematicsPlacesLinksOnTheirJoints) {
   EXPECT_NEAR(tip.z, 0.6 * std::cos(0.4) + 0.6 * std::cos(1.1), 1e-12);
 }
 
-// ENVS.md section 10's push test on a foot-sized capsule (hopper's foot: 5.32 kg, mu = max(2, 1))
-// lying on the floor: it holds against a push below mu m g = 104 N and slides above it.
+// The friction check of docs/envs.md section 8 on a foot-sized capsule (hopper's foot: 5.32 kg,
+// mu = max(2, 1)) lying on the floor: it holds against a push below mu m g = 104 N and slides
+// above it.
 TEST(PlanarModel, ContactsHaveCoulombFriction) {
   ModelSpec m;
   m.root = RootType::kPlanar;

@@ -1,6 +1,6 @@
 // Tests of the walker2d env, loaded as the real plugin through the registry. The geometry used
-// for the checks is Gymnasium's walker2d_v5.xml written out here (ENVS.md section 5), not taken
-// from the plugin.
+// for the checks is Gymnasium's walker2d_v5.xml written out here (docs/envs.md section 7), not
+// taken from the plugin.
 #include <gtest/gtest.h>
 
 #include <cmath>
