@@ -22,9 +22,11 @@ namespace spotter::envs {
 /// leaning toward +x; reward 1 per step; terminated when |x| > 2.4 m or |theta| > 12 deg after
 /// a step, truncated at max_episode_steps.
 ///
-/// Exposes the signals "pole_angle" and "cart_position" and the generalized state
-/// qpos = [x, theta], qvel = [x_dot, theta_dot] ("slider", "hinge"). Each instance owns its own
-/// ODE world. Not copyable; one thread at a time.
+/// Exposes four signals: "pole_angle" (rad, qpos 1, fails outside +-12 deg), "cart_position" (m,
+/// qpos 0, fails outside +-2.4 m), "cart_velocity" (m/s) and "pole_angular_velocity" (rad/s),
+/// each with its restoring push; and the generalized state qpos = [x, theta],
+/// qvel = [x_dot, theta_dot] ("slider", "hinge"). Each instance owns its own ODE world. Not
+/// copyable; one thread at a time.
 class CartPole final : public Env, public GeneralizedState {
  public:
   static ParamSchema Schema();
