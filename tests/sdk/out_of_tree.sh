@@ -2,7 +2,9 @@
 # The installed SDK, end to end (issue: plugins for out-of-tree authors): install Spotter to a
 # fresh prefix, move the prefix (an installed spotter finds its plugins relative to itself), build
 # examples/out-of-tree-boundary against it with nothing of this repository but the package, then
-# list, check and train with the new boundary through the installed spotter.
+# list, check and train with the new boundary through the installed spotter. The example is
+# built without a build type (-O0; the documented line adds -DCMAKE_BUILD_TYPE=Release): this
+# checks that it builds, loads and trains, not its speed.
 #
 #   out_of_tree.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
