@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "spotter/guard.h"
+#include "spotter/guard_factory.h"
 #include "spotter/registry.h"
 #include "spotter/rng.h"
 

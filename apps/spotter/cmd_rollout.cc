@@ -13,7 +13,7 @@
 
 #include "cli.h"
 #include "spotter/format.h"
-#include "spotter/guard.h"
+#include "spotter/guard_factory.h"
 #include "spotter/io.h"
 
 namespace spotter::cli {

@@ -37,7 +37,7 @@
 #include "cli.h"
 #include "spotter/env.h"
 #include "spotter/format.h"
-#include "spotter/guard.h"
+#include "spotter/guard_factory.h"
 #include "spotter/io.h"
 #include "sweep.h"
 

@@ -1,4 +1,4 @@
-#include "spotter/guard.h"
+#include "spotter/guard_factory.h"
 
 #include "spotter/error.h"
 #include "spotter/format.h"
@@ -6,8 +6,15 @@
 namespace spotter {
 
 Guard::Guard(Env& env, const std::string& env_who, Boundary* boundary,
-             const std::string& boundary_who, std::vector<Intervention*> interventions)
-    : env_(env), boundary_(boundary), interventions_(std::move(interventions)) {
+             const std::string& boundary_who, std::vector<Intervention*> interventions,
+             std::vector<std::string> intervention_whos)
+    : env_(env),
+      env_who_(env_who),
+      boundary_who_(boundary_who),
+      intervention_whos_(std::move(intervention_whos)),
+      boundary_(boundary),
+      interventions_(std::move(interventions)) {
+  intervention_whos_.resize(interventions_.size(), "intervention");
   if (boundary_ == nullptr) return;
   // Every pairing is checked before the first step.
   boundary_->Bind(env_, env_who);
@@ -76,6 +83,7 @@ GuardFactory::~GuardFactory() {
 Guard& GuardFactory::Make(Env& env, const std::string& env_who) {
   Boundary* boundary = nullptr;
   std::vector<Intervention*> interventions;
+  std::vector<std::string> whos;
   if (boundary_ != nullptr) {
     boundary_objects_.push_back(
         Registry::CreateFrom<PluginKind::kBoundary>(*boundary_, boundary_values_));
@@ -84,11 +92,12 @@ Guard& GuardFactory::Make(Env& env, const std::string& env_who) {
       intervention_objects_.push_back(Registry::CreateFrom<PluginKind::kIntervention>(
           *interventions_[k], intervention_values_[k]));
       interventions.push_back(intervention_objects_.back().get());
+      whos.push_back(Who(PluginKind::kIntervention, interventions_[k]->name));
     }
   }
   guards_.push_back(std::make_unique<Guard>(
       env, env_who, boundary, boundary_ ? Who(PluginKind::kBoundary, boundary_->name) : "",
-      std::move(interventions)));
+      std::move(interventions), std::move(whos)));
   return *guards_.back();
 }
 
@@ -101,19 +110,21 @@ void Guard::Step(const Eigen::VectorXd& proposed, StepResult& result) {
   record_.signal_value = 0.0;
   // 1. The boundary looks at the current state, before the step.
   if (boundary_ != nullptr) {
-    if (const auto contact = boundary_->Check(env_)) {
+    const auto contact = CallPlugin(boundary_who_, "Check", [&] { return boundary_->Check(env_); });
+    if (contact) {
       record_.contact = true;
       record_.signal_value = contact->value;
       record_.penalty = contact->penalty;
       // 2. Interventions in the order given; each sees the action the previous one left.
-      for (auto* intervention : interventions_) {
-        intervention->Apply(*contact, env_, record_.executed);
+      for (std::size_t k = 0; k < interventions_.size(); ++k) {
+        CallPlugin(intervention_whos_[k], "Apply",
+                   [&] { interventions_[k]->Apply(*contact, env_, record_.executed); });
         ++record_.interventions;
       }
     }
   }
   // 3. The env steps with what is executed; its reward stays the task reward.
-  env_.Step(record_.executed, result);
+  CallPlugin(env_who_, "Step", [&] { env_.Step(record_.executed, result); });
 }
 
 }  // namespace spotter

@@ -15,6 +15,13 @@ ParamError::~ParamError() = default;
 PluginError::~PluginError() = default;
 CompatibilityError::~CompatibilityError() = default;
 ContractError::~ContractError() = default;
+PluginCallError::PluginCallError(const std::string& who, const std::string& call,
+                                 const std::string& what)
+    : Error(who + " threw in " + call + ": " + what), who_(who), call_(call), what_(what) {}
+PluginCallError::~PluginCallError() = default;
+std::string PluginCallError::AtStep(long long step) const {
+  return who_ + " threw in " + call_ + " at step " + std::to_string(step) + ": " + what_;
+}
 
 GeneralizedState::~GeneralizedState() = default;
 Env::~Env() = default;

@@ -1,114 +1,39 @@
-// The training loop and its run folder (see trainer.h).
+// The training loop (see trainer.h). The run folder's files are RunFolder's business.
 #include "spotter/trainer.h"
-
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iomanip>
-#include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
 
 #include "spotter/error.h"
 #include "spotter/format.h"
-#include "spotter/guard.h"
+#include "spotter/guard_factory.h"
 #include "spotter/io.h"
+#include "spotter/registry.h"
+#include "spotter/run_episode.h"
+#include "spotter/run_folder.h"
 
 namespace spotter {
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 
 namespace {
-
-constexpr const char* kEpisodesHeader =
-    "step,episode,task_return,training_return,length,contacts,interventions,terminated,"
-    "truncated";
-constexpr const char* kEvalHeader = "step,mean_return,std_return,episodes,mean_length";
-constexpr const char* kUpdatesHeader = "step,update,name,value";
 
 // Seed streams: every random source of a run derives from the run's seed by its own stream.
 constexpr std::uint64_t kAgentStream = 1;
 constexpr std::uint64_t kEvalStream = 2;
 constexpr std::uint64_t kEnvStream = 1000;
 
-json ValueToJson(const ParamValue& v) {
-  switch (v.index()) {
-    case 0:
-      return std::get<bool>(v);
-    case 1:
-      return std::get<std::int64_t>(v);
-    case 2: {
-      // JSON has no infinity (nlohmann writes null): an open bound is kept as its text, which
-      // the parameter parser reads back.
-      const double d = std::get<double>(v);
-      return std::isfinite(d) ? json(d) : json(FormatDouble(d));
-    }
-    default:
-      return std::get<std::string>(v);
-  }
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string JsonToText(const json& v) {
-  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
-  if (v.is_number_float()) return FormatDouble(v.get<double>());
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
-}
-
-json PluginJson(const PluginEntry& entry, const ParamValues& values) {
-  json params = json::object();
-  for (const auto& [key, value] : values.items()) params[key] = ValueToJson(value);
-  return {{"name", entry.name},
-          {"version", entry.version},
-          {"file", entry.file.string()},
-          {"params", params}};
-}
-
-PluginChoice ChoiceFromJson(const json& j) {
-  PluginChoice c;
-  c.name = j.at("name").get<std::string>();
-  for (const auto& [key, value] : j.at("params").items())
-    c.settings.emplace_back(key, JsonToText(value));
-  return c;
-}
-
-json ReadJson(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw Error("cannot read '" + file.string() + "'");
-  try {
-    return json::parse(in);
-  } catch (const std::exception& e) {
-    throw Error("'" + file.string() + "' is not valid JSON: " + e.what());
-  }
-}
-
-std::vector<std::string> ReadRows(const fs::path& file, std::size_t keep) {
-  std::vector<std::string> rows;
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);  // header
-  while (rows.size() < keep && std::getline(in, line)) rows.push_back(line);
-  if (rows.size() < keep) {
-    throw Error("'" + file.string() + "' has fewer rows than its checkpoint recorded");
-  }
-  return rows;
-}
-
-void WriteRows(const fs::path& file, const char* header, const std::vector<std::string>& rows) {
-  std::string text = header;
-  text += '\n';
-  for (const auto& r : rows) {
-    text += r;
-    text += '\n';
-  }
-  WriteFileAtomic(file, text);
-}
-
-std::string Clock(double seconds) {
+std::string ClockText(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--";
   const auto s = static_cast<long>(seconds + 0.5);
   std::ostringstream out;
@@ -120,50 +45,104 @@ std::string Clock(double seconds) {
   return out.str();
 }
 
-/// Mean and standard deviation (population) of the task return, and the mean length, of
 /// `episodes` deterministic episodes of `agent` on `env`, episode e reset with seed
 /// DeriveSeed(eval_seed, e): every evaluation of a run sees the same starts.
-struct EvalStats {
-  double mean = 0, stddev = 0, mean_length = 0;
-};
-EvalStats EvaluateEpisodes(Env& env, Agent& agent, std::uint64_t eval_seed, int episodes) {
+EvalRow EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
+                         const std::string& agent_who, std::uint64_t eval_seed, int episodes) {
   std::vector<double> returns;
   double length_sum = 0;
-  Eigen::MatrixXd obs(FlatSize(env.observation_space()), 1), action;
-  Eigen::VectorXd first, act;
-  StepResult result;
+  const Actor act = AgentActor(agent, true);
+  const Actor guarded_act = [&](const Eigen::VectorXd& o, Eigen::VectorXd& a) {
+    CallPlugin(agent_who, "Act", [&] { act(o, a); });
+  };
   for (int e = 0; e < episodes; ++e) {
-    env.Reset(DeriveSeed(eval_seed, e), first);
-    obs.col(0) = first;
-    double ret = 0;
-    for (bool done = false; !done;) {
-      agent.Act(obs, true, action);
-      act = action.col(0);
-      env.Step(act, result);
-      ret += result.reward;
-      length_sum += 1;
-      done = result.terminated || result.truncated;
-      obs.col(0) = result.observation;
-    }
-    returns.push_back(ret);
+    // Without a guard RunEpisode steps the env itself; name it in what it throws.
+    const EpisodeTotals t = CallPlugin(env_who, "Reset or Step", [&] {
+      return RunEpisode(env, nullptr, DeriveSeed(eval_seed, e), guarded_act);
+    });
+    returns.push_back(t.task_return);
+    length_sum += static_cast<double>(t.length);
   }
-  EvalStats stats;
-  for (double r : returns) stats.mean += r;
-  stats.mean /= episodes;
+  EvalRow row;
+  for (double r : returns) row.mean_return += r;
+  row.mean_return /= episodes;
   double var = 0;
-  for (double r : returns) var += (r - stats.mean) * (r - stats.mean);
-  stats.stddev = std::sqrt(var / episodes);
-  stats.mean_length = length_sum / episodes;
-  return stats;
+  for (double r : returns) var += (r - row.mean_return) * (r - row.mean_return);
+  row.std_return = std::sqrt(var / episodes);
+  row.episodes = episodes;
+  row.mean_length = length_sum / episodes;
+  return row;
 }
 
-/// Per env instance: the running episode's numbers.
-struct Running {
-  double task_return = 0.0;
-  double training_return = 0.0;
-  std::int64_t length = 0;
-  std::int64_t contacts = 0;
-  std::int64_t interventions = 0;
+PluginRecord Record(const PluginEntry& entry, const ParamValues& values) {
+  PluginRecord p;
+  p.name = entry.name;
+  p.version = entry.version;
+  p.file = entry.file.string();
+  p.file_hash = FileHash(entry.file);
+  p.params = values.items();
+  return p;
+}
+
+/// The plugin a record names, as the registry has it now: refused (or warned about) when its
+/// file is another build than the one the run began with.
+void CheckUnchanged(const Registry& registry, PluginKind kind, const PluginRecord& r, bool allow,
+                    std::vector<std::string>& warnings) {
+  const PluginEntry& now = registry.Find(kind, r.name);
+  const std::string hash = FileHash(now.file);
+  if (r.file_hash.empty() || hash == r.file_hash) return;
+  const std::string what = Who(kind, r.name) + " changed since the run began (" + r.version +
+                           " in '" + r.file + "', now " + now.version + " in '" +
+                           now.file.string() + "', another build)";
+  if (!allow) {
+    throw PluginError(what +
+                      "; resuming would mix two builds in one run; pass "
+                      "--allow-changed-plugins to go on anyway");
+  }
+  warnings.push_back(what + "; going on as --allow-changed-plugins asks");
+}
+
+}  // namespace
+
+namespace {
+
+/// The progress line: plain lines every 10% of the run, or one line redrawn in place.
+class Progress {
+ public:
+  Progress(std::ostream* out, bool terminal, std::int64_t step, std::int64_t total)
+      : out_(out), terminal_(terminal), start_step_(step), total_(total) {
+    next_line_ = step + std::max<std::int64_t>(1, total / 10);
+  }
+  void Tick(std::int64_t step, const std::optional<double>& eval) {
+    const auto now = Clock::now();
+    const bool due =
+        terminal_ ? now - last_print_ > std::chrono::milliseconds(250) : step >= next_line_;
+    if (!due) return;
+    Print(step, eval, false);
+    last_print_ = now;
+    next_line_ = step + std::max<std::int64_t>(1, total_ / 10);
+  }
+  void Print(std::int64_t step, const std::optional<double>& eval, bool final_line) const {
+    if (out_ == nullptr) return;
+    const double secs = Since(start_);
+    const double rate = secs > 0 ? (step - start_step_) / secs : 0.0;
+    std::ostringstream line;
+    line << "train " << step << "/" << total_ << " steps  " << std::fixed << std::setprecision(0)
+         << rate << " steps/s  eval " << (eval ? FormatDouble(std::round(*eval * 10) / 10) : "-")
+         << "  ETA " << ClockText(rate > 0 ? (total_ - step) / rate : NAN);
+    if (terminal_) {
+      *out_ << '\r' << line.str() << "\x1b[K" << (final_line ? "\n" : "") << std::flush;
+    } else {
+      *out_ << line.str() << '\n' << std::flush;
+    }
+  }
+  double elapsed() const { return Since(start_); }
+
+ private:
+  std::ostream* out_;
+  bool terminal_;
+  std::int64_t start_step_, total_, next_line_;
+  Clock::time_point start_ = Clock::now(), last_print_ = Clock::now();
 };
 
 }  // namespace
@@ -171,11 +150,12 @@ struct Running {
 struct Trainer::Impl {
   const Registry* registry = nullptr;
   RunConfig config;
-  fs::path out;
+  RunFolder folder{""};
 
   // The plugins, resolved.
   const PluginEntry* env_entry = nullptr;
   const PluginEntry* agent_entry = nullptr;
+  std::string env_who, agent_who;
   ParamValues env_values, agent_values;
   std::unique_ptr<GuardFactory> guard_factory;
 
@@ -185,55 +165,44 @@ struct Trainer::Impl {
   std::vector<Guard*> guards;  // owned by guard_factory
   int num_envs = 1;
   double threshold = 0.0;
+  std::vector<std::string> warnings;
 
   // The loop's state (all of it goes into a checkpoint).
-  std::int64_t step = 0;
-  std::int64_t episodes = 0;
-  std::int64_t updates = 0;
-  std::int64_t next_eval = 0;
-  std::int64_t next_checkpoint = 0;
-  double wall_before = 0.0;
-  // Seconds spent in evaluations and in writing checkpoints, over the whole run (resumes
-  // included): the summary's train_seconds is the wall time without them.
-  double eval_seconds = 0.0;
-  double checkpoint_seconds = 0.0;
-  std::vector<Running> running;
+  CheckpointState state;
   Eigen::MatrixXd obs;
-  std::vector<std::string> episode_rows, eval_rows, update_rows;
-  std::optional<double> last_eval_mean;
-  std::int64_t last_eval_step = -1;
-  std::optional<std::int64_t> steps_to_threshold;
-  bool exact_checkpoints = true;
+  RunFolder::Tables tables;
+
+  // Per step of Run(), kept here so a step allocates nothing.
+  Eigen::MatrixXd actions, next_obs, after;
+  Eigen::VectorXd rewards, proposed, first;
+  std::vector<bool> terminated, truncated;
+  StepResult result;
 
   void Resolve();
   void Build();
   void ResetEnvs();
   void WriteConfig() const;
   void Evaluate();
-  void Checkpoint(const fs::path& where, double wall_seconds);
+  void Checkpoint(const std::string& name, double wall_seconds);
   void LoadCheckpoint(const fs::path& where);
-  void WriteTables() const;
   void WriteSummary(double wall) const;
-  json StateJson() const;
+  void StepAll();
+  void RecordEpisode(int i, std::int64_t end_step);
+  void MaybeUpdate(bool update_due);
+  /// Steps until done (false) or stopped (true).
+  bool Loop(const std::atomic<int>* stop, std::int64_t stop_at_step,
+            const std::function<double()>& wall, Progress& bar);
 };
 
 void Trainer::Impl::Resolve() {
   // Every plugin and value, before anything runs.
-  SPOTTER_THROW_UNLESS(config.steps > 0, ParamError,
-                       "--steps " + std::to_string(config.steps) + " must be positive");
-  SPOTTER_THROW_UNLESS(config.eval_every > 0, ParamError,
-                       "--eval-every " + std::to_string(config.eval_every) + " must be positive");
-  SPOTTER_THROW_UNLESS(
-      config.eval_episodes > 0, ParamError,
-      "--eval-episodes " + std::to_string(config.eval_episodes) + " must be positive");
-  SPOTTER_THROW_UNLESS(config.threads > 0, ParamError,
-                       "--threads " + std::to_string(config.threads) + " must be positive");
-  SPOTTER_THROW_UNLESS(config.checkpoint_every >= 0, ParamError,
-                       "--checkpoint-every must not be negative");
+  CheckNumbers(config);
   env_entry = &registry->Find(PluginKind::kEnv, config.env.name);
   env_values = registry->Resolve(*env_entry, config.env.settings);
   agent_entry = &registry->Find(PluginKind::kAgent, config.agent.name);
   agent_values = registry->Resolve(*agent_entry, config.agent.settings);
+  env_who = Who(PluginKind::kEnv, env_entry->name);
+  agent_who = Who(PluginKind::kAgent, agent_entry->name);
   guard_factory = std::make_unique<GuardFactory>(*registry, config.boundary, config.interventions,
                                                  config.intervention_settings);
 }
@@ -242,8 +211,7 @@ void Trainer::Impl::Build() {
   // The agent decides how many env instances it wants.
   agent = Registry::CreateFrom<PluginKind::kAgent>(*agent_entry, agent_values);
   num_envs = agent->num_envs();
-  SPOTTER_THROW_UNLESS(num_envs >= 1, ContractError,
-                       Who(PluginKind::kAgent, agent_entry->name) + ": num_envs() < 1");
+  SPOTTER_THROW_UNLESS(num_envs >= 1, ContractError, agent_who + ": num_envs() < 1");
   for (int i = 0; i < num_envs; ++i) {
     envs.push_back(Registry::CreateFrom<PluginKind::kEnv>(*env_entry, env_values));
   }
@@ -251,19 +219,22 @@ void Trainer::Impl::Build() {
   threshold = eval_env->reward_threshold();
 
   // A boundary and its interventions per training env; never on the evaluation env.
-  for (int i = 0; i < num_envs; ++i) {
-    guards.push_back(&guard_factory->Make(*envs[i], Who(PluginKind::kEnv, env_entry->name)));
-  }
+  for (int i = 0; i < num_envs; ++i) guards.push_back(&guard_factory->Make(*envs[i], env_who));
   agent->Initialize({envs[0]->observation_space(), envs[0]->action_space(),
                      DeriveSeed(config.seed, kAgentStream), config.steps, config.threads});
-  running.assign(num_envs, Running{});
-  next_eval = config.eval_every;
-  next_checkpoint = config.checkpoint_every > 0 ? config.checkpoint_every : 0;
+  state.running.assign(num_envs, EpisodeTotals{});
+  state.next_eval = config.eval_every;
+  state.next_checkpoint = config.checkpoint_every > 0 ? config.checkpoint_every : 0;
+  const Eigen::Index n = FlatSize(envs[0]->observation_space());
+  next_obs.resize(n, num_envs);
+  after.resize(n, num_envs);
+  rewards.resize(num_envs);
+  terminated.assign(num_envs, false);
+  truncated.assign(num_envs, false);
 }
 
 void Trainer::Impl::ResetEnvs() {
   obs.resize(FlatSize(envs[0]->observation_space()), num_envs);
-  Eigen::VectorXd first;
   for (int i = 0; i < num_envs; ++i) {
     envs[i]->Reset(DeriveSeed(config.seed, kEnvStream + i), first);
     obs.col(i) = first;
@@ -271,177 +242,171 @@ void Trainer::Impl::ResetEnvs() {
 }
 
 void Trainer::Impl::WriteConfig() const {
-  json j;
-  j["spotter_version"] = kSdkVersion;
-  j["env"] = PluginJson(*env_entry, env_values);
-  j["agent"] = PluginJson(*agent_entry, agent_values);
+  RunRecord r;
+  r.spotter_version = kSdkVersion;
+  r.env = Record(*env_entry, env_values);
+  r.agent = Record(*agent_entry, agent_values);
   const GuardFactory& g = *guard_factory;
-  j["boundary"] = g.boundary() ? PluginJson(*g.boundary(), g.boundary_values()) : json(nullptr);
-  j["interventions"] = json::array();
+  if (g.boundary()) r.boundary = Record(*g.boundary(), g.boundary_values());
   for (std::size_t k = 0; k < g.interventions().size(); ++k) {
-    j["interventions"].push_back(PluginJson(*g.interventions()[k], g.intervention_values()[k]));
+    r.interventions.push_back(Record(*g.interventions()[k], g.intervention_values()[k]));
   }
-  j["steps"] = config.steps;
-  j["seed"] = config.seed;
-  j["eval_every"] = config.eval_every;
-  j["eval_episodes"] = config.eval_episodes;
-  j["threads"] = config.threads;
-  j["checkpoint_every"] = config.checkpoint_every;
-  j["num_envs"] = num_envs;
-  WriteFileAtomic(out / "config.json", j.dump(2) + "\n");
+  r.steps = config.steps;
+  r.seed = config.seed;
+  r.eval_every = config.eval_every;
+  r.eval_episodes = config.eval_episodes;
+  r.threads = config.threads;
+  r.checkpoint_every = config.checkpoint_every;
+  r.num_envs = num_envs;
+  for (const auto& f : config.plugin_files) r.plugin_files.push_back(f.string());
+  r.provenance = CurrentProvenance();
+  folder.WriteConfig(r);
 }
 
 void Trainer::Impl::Evaluate() {
-  const auto started = std::chrono::steady_clock::now();
+  const auto started = Clock::now();
   // Deterministic episodes without boundary, with the same seeds at every evaluation.
-  const EvalStats stats = EvaluateEpisodes(*eval_env, *agent, DeriveSeed(config.seed, kEvalStream),
-                                           config.eval_episodes);
-  const double mean = stats.mean;
-  std::string row = std::to_string(step) + ",";
-  AppendDouble(row, mean);
-  row += ',';
-  AppendDouble(row, stats.stddev);
-  row += ',' + std::to_string(config.eval_episodes) + ',';
-  AppendDouble(row, stats.mean_length);
-  eval_rows.push_back(row);
-  last_eval_mean = mean;
-  last_eval_step = step;
-  if (!steps_to_threshold && mean >= threshold) steps_to_threshold = step;
-  eval_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-}
-
-json Trainer::Impl::StateJson() const {
-  json j;
-  j["step"] = step;
-  j["episodes"] = episodes;
-  j["updates"] = updates;
-  j["next_eval"] = next_eval;
-  j["next_checkpoint"] = next_checkpoint;
-  j["episode_rows"] = episode_rows.size();
-  j["eval_rows"] = eval_rows.size();
-  j["update_rows"] = update_rows.size();
-  j["last_eval_mean"] = last_eval_mean ? json(*last_eval_mean) : json(nullptr);
-  j["last_eval_step"] = last_eval_step;
-  j["steps_to_threshold"] = steps_to_threshold ? json(*steps_to_threshold) : json(nullptr);
-  json run = json::array();
-  for (const auto& r : running) {
-    run.push_back({r.task_return, r.training_return, r.length, r.contacts, r.interventions});
+  EvalRow row = EvaluateEpisodes(*eval_env, env_who, *agent, agent_who,
+                                 DeriveSeed(config.seed, kEvalStream), config.eval_episodes);
+  row.step = state.step;
+  tables.eval.push_back(RunFolder::Format(row));
+  state.last_eval_mean = row.mean_return;
+  state.last_eval_step = state.step;
+  if (!state.steps_to_threshold && row.mean_return >= threshold) {
+    state.steps_to_threshold = state.step;
   }
-  j["running"] = run;
-  json o = json::array();
-  for (Eigen::Index c = 0; c < obs.cols(); ++c) {
-    o.push_back(std::vector<double>(obs.col(c).data(), obs.col(c).data() + obs.rows()));
-  }
-  j["observations"] = o;
-  return j;
+  state.eval_seconds += Since(started);
 }
 
-void Trainer::Impl::WriteTables() const {
-  WriteRows(out / "episodes.csv", kEpisodesHeader, episode_rows);
-  WriteRows(out / "eval.csv", kEvalHeader, eval_rows);
-  WriteRows(out / "updates.csv", kUpdatesHeader, update_rows);
-}
-
-void Trainer::Impl::Checkpoint(const fs::path& where, double wall_seconds) {
-  const auto started = std::chrono::steady_clock::now();
+void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
+  const auto started = Clock::now();
   // Written beside its final place, then swapped in: a checkpoint is whole or absent.
-  const fs::path tmp = where.parent_path() / ("." + where.filename().string() + ".tmp");
-  const fs::path old = where.parent_path() / ("." + where.filename().string() + ".old");
-  fs::remove_all(tmp);
-  fs::create_directories(tmp / "agent");
-  agent->Save(tmp / "agent");
+  const fs::path tmp = folder.BeginCheckpoint(name);
+  agent->Save(RunFolder::AgentDir(tmp));
   bool exact = true;
   std::string blob;
   for (int i = 0; i < num_envs; ++i) {
     if (envs[i]->SaveState(blob)) {
-      WriteFileAtomic(tmp / ("env_" + std::to_string(i) + ".state"), blob);
+      WriteFileAtomic(RunFolder::EnvStateFile(tmp, i), blob);
     } else {
       exact = false;
     }
   }
-  json state = StateJson();
-  state["wall_seconds"] = wall_seconds;
-  state["eval_seconds"] = eval_seconds;
-  state["checkpoint_seconds"] = checkpoint_seconds;
-  state["exact"] = exact;
-  WriteFileAtomic(tmp / "trainer.json", state.dump(1) + "\n");
-  fs::remove_all(old);
-  if (fs::exists(where)) fs::rename(where, old);
-  fs::rename(tmp, where);
-  fs::remove_all(old);
-  WriteTables();
-  checkpoint_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  CheckpointState s = state;
+  s.episode_rows = static_cast<std::int64_t>(tables.episodes.size());
+  s.eval_rows = static_cast<std::int64_t>(tables.eval.size());
+  s.update_rows = static_cast<std::int64_t>(tables.updates.size());
+  s.observations.clear();
+  for (Eigen::Index c = 0; c < obs.cols(); ++c) {
+    s.observations.emplace_back(obs.col(c).data(), obs.col(c).data() + obs.rows());
+  }
+  s.wall_seconds = wall_seconds;
+  s.exact = exact;
+  RunFolder::WriteState(tmp, s);
+  folder.CommitCheckpoint(name);
+  folder.WriteTables(tables);
+  state.checkpoint_seconds += Since(started);
 }
 
 void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
-  const json state = ReadJson(where / "trainer.json");
-  agent->Load(where / "agent");
-  exact_checkpoints = state.value("exact", false);
-  for (int i = 0; i < num_envs; ++i) {
-    const fs::path file = where / ("env_" + std::to_string(i) + ".state");
-    if (exact_checkpoints) {
-      std::ifstream in(file, std::ios::binary);
-      std::stringstream s;
-      s << in.rdbuf();
-      if (!in) throw Error("cannot read '" + file.string() + "'");
-      envs[i]->LoadState(s.str());
+  const CheckpointState s = RunFolder::ReadState(where);
+  SPOTTER_THROW_UNLESS(s.running.size() == static_cast<std::size_t>(num_envs), Error,
+                       "checkpoint '" + where.string() + "' is for another num_envs");
+  agent->Load(RunFolder::AgentDir(where));
+  if (s.exact) {
+    SPOTTER_THROW_UNLESS(s.observations.size() == static_cast<std::size_t>(num_envs), Error,
+                         "checkpoint '" + where.string() + "' lacks an observation per env");
+    for (int i = 0; i < num_envs; ++i) {
+      std::ifstream in(RunFolder::EnvStateFile(where, i), std::ios::binary);
+      std::stringstream blob;
+      blob << in.rdbuf();
+      if (!in) throw Error("cannot read '" + RunFolder::EnvStateFile(where, i).string() + "'");
+      envs[i]->LoadState(blob.str());
+      const auto& col = s.observations[static_cast<std::size_t>(i)];
+      SPOTTER_THROW_UNLESS(static_cast<Eigen::Index>(col.size()) == obs.rows(), Error,
+                           "checkpoint '" + where.string() + "': observation " + std::to_string(i) +
+                               " has the wrong size");
+      obs.col(i) = Eigen::Map<const Eigen::VectorXd>(col.data(), obs.rows());
     }
   }
-  step = state.at("step");
-  episodes = state.at("episodes");
-  updates = state.at("updates");
-  next_eval = state.at("next_eval");
-  next_checkpoint = state.at("next_checkpoint");
-  wall_before = state.at("wall_seconds");
-  eval_seconds = state.value("eval_seconds", 0.0);
-  checkpoint_seconds = state.value("checkpoint_seconds", 0.0);
-  last_eval_step = state.at("last_eval_step");
-  if (!state.at("last_eval_mean").is_null())
-    last_eval_mean = state.at("last_eval_mean").get<double>();
-  if (!state.at("steps_to_threshold").is_null()) {
-    steps_to_threshold = state.at("steps_to_threshold").get<std::int64_t>();
-  }
-  const auto& run = state.at("running");
-  SPOTTER_THROW_UNLESS(run.size() == static_cast<std::size_t>(num_envs), Error,
-                       "'" + (where / "trainer.json").string() + "' is for another num_envs");
-  for (int i = 0; i < num_envs; ++i) {
-    running[i] = {run[i][0], run[i][1], run[i][2], run[i][3], run[i][4]};
-    if (exact_checkpoints) {
-      const auto col = state.at("observations")[i].get<std::vector<double>>();
-      obs.col(i) =
-          Eigen::Map<const Eigen::VectorXd>(col.data(), static_cast<Eigen::Index>(col.size()));
-    }
-  }
-  episode_rows = ReadRows(out / "episodes.csv", state.at("episode_rows"));
-  eval_rows = ReadRows(out / "eval.csv", state.at("eval_rows"));
-  update_rows = ReadRows(out / "updates.csv", state.at("update_rows"));
+  state = s;
+  tables = folder.ReadTables(s);
 }
 
 void Trainer::Impl::WriteSummary(double wall) const {
-  json s;
-  s["steps"] = step;
-  s["wall_seconds"] = wall;
-  s["steps_per_second"] = wall > 0 ? step / wall : 0.0;
+  RunSummary s;
+  s.steps = state.step;
+  s.wall_seconds = wall;
+  s.steps_per_second = wall > 0 ? state.step / wall : 0.0;
   // The loop itself (acting, stepping, learning), without evaluations and checkpoint writes.
-  const double train = std::max(0.0, wall - eval_seconds - checkpoint_seconds);
-  s["train_seconds"] = train;
-  s["train_steps_per_second"] = train > 0 ? step / train : 0.0;
-  s["eval_seconds"] = eval_seconds;
-  s["checkpoint_seconds"] = checkpoint_seconds;
-  s["final_eval_return"] = last_eval_mean ? json(*last_eval_mean) : json(nullptr);
-  s["threshold"] = threshold;
-  s["steps_to_threshold"] = steps_to_threshold ? json(*steps_to_threshold) : json(nullptr);
-  s["episodes"] = episodes;
-  s["updates"] = updates;
-  s["evaluations"] = eval_rows.size();
-  s["seed"] = config.seed;
-  s["env"] = env_entry->name;
-  s["agent"] = agent_entry->name;
-  s["boundary"] = guard_factory->boundary() ? json(guard_factory->boundary()->name) : json(nullptr);
-  s["exact_resume"] = exact_checkpoints;
-  s["spotter_version"] = kSdkVersion;
-  WriteFileAtomic(out / "summary.json", s.dump(2) + "\n");
+  s.train_seconds = std::max(0.0, wall - state.eval_seconds - state.checkpoint_seconds);
+  s.train_steps_per_second = s.train_seconds > 0 ? state.step / s.train_seconds : 0.0;
+  s.eval_seconds = state.eval_seconds;
+  s.checkpoint_seconds = state.checkpoint_seconds;
+  s.final_eval_return = state.last_eval_mean;
+  s.threshold = threshold;
+  s.steps_to_threshold = state.steps_to_threshold;
+  s.episodes = state.episodes;
+  s.updates = state.updates;
+  s.evaluations = static_cast<std::int64_t>(tables.eval.size());
+  s.seed = config.seed;
+  s.env = env_entry->name;
+  s.agent = agent_entry->name;
+  if (guard_factory->boundary()) s.boundary = guard_factory->boundary()->name;
+  s.exact_resume = state.exact;
+  s.spotter_version = kSdkVersion;
+  folder.WriteSummary(s);
+}
+
+void Trainer::Impl::RecordEpisode(int i, std::int64_t end_step) {
+  EpisodeRow row;
+  row.step = end_step;
+  row.episode = state.episodes;
+  row.totals = state.running[i];
+  tables.episodes.push_back(RunFolder::Format(row));
+  ++state.episodes;
+  state.running[i] = EpisodeTotals{};
+}
+
+void Trainer::Impl::StepAll() {
+  // 1. The agent proposes one action per env instance.
+  CallPlugin(agent_who, "Act", [&] { agent->Act(obs, false, actions); });
+  // 2. Each guard checks, intervenes and steps; finished episodes are recorded and reset.
+  for (int i = 0; i < num_envs; ++i) {
+    proposed = actions.col(i);
+    Guard& guard = *guards[i];
+    guard.Step(proposed, result);
+    const GuardRecord& rec = guard.record();
+    next_obs.col(i) = result.observation;
+    rewards[i] = result.reward + rec.penalty;
+    terminated[i] = result.terminated;
+    truncated[i] = result.truncated;
+    state.running[i].Add(result, &rec);
+    if (result.terminated || result.truncated) {
+      RecordEpisode(i, state.step + i + 1);
+      CallPlugin(env_who, "Reset", [&] { envs[i]->Reset(std::nullopt, first); });
+      after.col(i) = first;
+    } else {
+      after.col(i) = result.observation;
+    }
+  }
+  state.step += num_envs;
+  // 3. The agent sees its own proposed actions and the training rewards.
+  const bool update_due = CallPlugin(agent_who, "Observe", [&] {
+    return agent->Observe({obs, actions, rewards, next_obs, terminated, truncated});
+  });
+  obs.swap(after);
+  MaybeUpdate(update_due);
+}
+
+void Trainer::Impl::MaybeUpdate(bool update_due) {
+  if (!update_due) return;
+  const auto metrics = CallPlugin(agent_who, "Update", [&] { return agent->Update(); });
+  ++state.updates;
+  for (const auto& m : metrics) {
+    tables.updates.push_back(
+        RunFolder::Format(UpdateRow{state.step, state.updates, m.name, m.value}));
+  }
 }
 
 Trainer::Trainer() : impl_(std::make_unique<Impl>()) {}
@@ -450,63 +415,46 @@ Trainer::~Trainer() = default;
 Trainer::Trainer(const Registry& registry, RunConfig config, fs::path out) : Trainer() {
   impl_->registry = &registry;
   impl_->config = std::move(config);
-  impl_->out = std::move(out);
+  impl_->folder = RunFolder(std::move(out));
   impl_->Resolve();
-  if (fs::exists(impl_->out / "config.json")) {
-    throw ParamError("run folder '" + impl_->out.string() +
+  if (impl_->folder.HasConfig()) {
+    throw ParamError("run folder '" + impl_->folder.dir().string() +
                      "' already holds a run; continue it with --resume, or choose another --out");
   }
   impl_->Build();
   impl_->ResetEnvs();
-  std::error_code ec;
-  fs::create_directories(impl_->out / "checkpoints", ec);
-  if (ec) throw Error("cannot create run folder '" + impl_->out.string() + "': " + ec.message());
   impl_->WriteConfig();
 }
 
 std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
-                                         std::optional<std::int64_t> steps) {
-  const json j = ReadJson(out / "config.json");
-  RunConfig config;
-  try {
-    config.env = ChoiceFromJson(j.at("env"));
-    config.agent = ChoiceFromJson(j.at("agent"));
-    if (!j.at("boundary").is_null()) config.boundary = ChoiceFromJson(j.at("boundary"));
-    for (const auto& i : j.at("interventions")) {
-      const PluginChoice c = ChoiceFromJson(i);
-      config.interventions.push_back(c.name);
-      for (const auto& [key, value] : c.settings) {
-        config.intervention_settings.emplace_back(c.name + "." + key, value);
-      }
-    }
-    config.steps = j.at("steps");
-    config.seed = j.at("seed");
-    config.eval_every = j.at("eval_every");
-    config.eval_episodes = j.at("eval_episodes");
-    config.threads = j.at("threads");
-    config.checkpoint_every = j.at("checkpoint_every");
-  } catch (const json::exception& e) {
-    throw Error("'" + (out / "config.json").string() +
-                "' is not a Spotter run configuration: " + e.what());
-  }
-  if (steps) config.steps = *steps;
+                                         std::optional<std::int64_t> steps,
+                                         bool allow_changed_plugins) {
+  const RunFolder folder(out);
+  const RunRecord record = folder.ReadConfig();
   std::unique_ptr<Trainer> t(new Trainer());
-  t->impl_->registry = &registry;
-  t->impl_->config = std::move(config);
-  t->impl_->out = out;
-  t->impl_->Resolve();
-  t->impl_->Build();
-  t->impl_->ResetEnvs();
-  const fs::path latest = out / "checkpoints" / "latest";
-  const fs::path fallback = out / "checkpoints" / ".latest.old";
-  if (fs::exists(latest / "trainer.json")) {
-    t->impl_->LoadCheckpoint(latest);
-  } else if (fs::exists(fallback / "trainer.json")) {
-    t->impl_->LoadCheckpoint(fallback);
-  } else {
+  Impl& s = *t->impl_;
+  s.registry = &registry;
+  s.config = record.ToRunConfig();
+  if (steps) s.config.steps = *steps;
+  s.folder = folder;
+  CheckUnchanged(registry, PluginKind::kEnv, record.env, allow_changed_plugins, s.warnings);
+  CheckUnchanged(registry, PluginKind::kAgent, record.agent, allow_changed_plugins, s.warnings);
+  if (record.boundary) {
+    CheckUnchanged(registry, PluginKind::kBoundary, *record.boundary, allow_changed_plugins,
+                   s.warnings);
+  }
+  for (const auto& i : record.interventions) {
+    CheckUnchanged(registry, PluginKind::kIntervention, i, allow_changed_plugins, s.warnings);
+  }
+  s.Resolve();
+  s.Build();
+  s.ResetEnvs();
+  const auto latest = folder.FindCheckpoint("latest");
+  if (!latest) {
     throw Error("run folder '" + out.string() + "' has no checkpoint to resume from");
   }
-  if (steps) t->impl_->WriteConfig();
+  s.LoadCheckpoint(*latest);
+  if (steps) s.WriteConfig();
   return t;
 }
 
@@ -514,177 +462,114 @@ const RunConfig& Trainer::config() const { return impl_->config; }
 
 std::vector<std::string> Trainer::warnings() const {
   // Every guard is configured alike; the first speaks for all.
-  return impl_->guards.empty() ? std::vector<std::string>{} : impl_->guards[0]->warnings();
+  std::vector<std::string> w = impl_->warnings;
+  if (!impl_->guards.empty()) {
+    for (const auto& g : impl_->guards[0]->warnings()) w.push_back(g);
+  }
+  return w;
+}
+
+bool Trainer::Impl::Loop(const std::atomic<int>* stop, std::int64_t stop_at_step,
+                         const std::function<double()>& wall, Progress& bar) {
+  CheckpointState& st = state;
+  while (st.step < config.steps) {
+    StepAll();
+    // Evaluation, checkpoints, progress and stop requests.
+    bool evaluated = false;
+    if (st.step >= st.next_eval) {
+      Evaluate();
+      evaluated = true;
+      while (st.next_eval <= st.step) st.next_eval += config.eval_every;
+    }
+    const bool every = config.checkpoint_every > 0;
+    const bool checkpoint_due = every ? st.step >= st.next_checkpoint : evaluated;
+    while (every && st.next_checkpoint <= st.step) st.next_checkpoint += config.checkpoint_every;
+    if ((stop != nullptr && stop->load() != 0) || (stop_at_step > 0 && st.step >= stop_at_step)) {
+      return true;
+    }
+    if (checkpoint_due && st.step < config.steps) Checkpoint("latest", wall());
+    bar.Tick(st.step, st.last_eval_mean);
+  }
+  return false;
 }
 
 TrainResult Trainer::Run(const std::atomic<int>* stop, std::ostream* progress,
                          bool progress_is_terminal, std::int64_t stop_at_step) {
   Impl& s = *impl_;
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  const std::int64_t start_step = s.step;
-  auto last_print = start;
-  // Plain progress lines every 10% of the run.
-  std::int64_t next_line = s.step + std::max<std::int64_t>(1, s.config.steps / 10);
-  auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
-  auto report = [&](bool final_line) {
-    if (progress == nullptr) return;
-    const double secs = elapsed();
-    const double rate = secs > 0 ? (s.step - start_step) / secs : 0.0;
-    std::ostringstream line;
-    line << "train " << s.step << "/" << s.config.steps << " steps  " << std::fixed
-         << std::setprecision(0) << rate << " steps/s  eval "
-         << (s.last_eval_mean ? FormatDouble(std::round(*s.last_eval_mean * 10) / 10) : "-")
-         << "  ETA " << Clock(rate > 0 ? (s.config.steps - s.step) / rate : NAN);
-    if (progress_is_terminal) {
-      *progress << '\r' << line.str() << "\x1b[K" << (final_line ? "\n" : "") << std::flush;
-    } else {
-      *progress << line.str() << '\n' << std::flush;
-    }
-  };
-
-  const Eigen::Index obs_dim = s.obs.rows();
-  Eigen::MatrixXd actions, next_obs(obs_dim, s.num_envs), after(obs_dim, s.num_envs);
-  Eigen::VectorXd rewards(s.num_envs), proposed, first;
-  std::vector<bool> terminated(s.num_envs), truncated(s.num_envs);
-  StepResult result;
+  CheckpointState& st = s.state;
+  Progress bar(progress, progress_is_terminal, st.step, s.config.steps);
+  const double wall_before = st.wall_seconds;
+  const std::function<double()> wall = [&] { return wall_before + bar.elapsed(); };
   bool stopped = false;
-
-  while (s.step < s.config.steps) {
-    // 1. The agent proposes one action per env instance.
-    s.agent->Act(s.obs, false, actions);
-    // 2. Each guard checks, intervenes and steps; finished episodes are recorded and reset.
-    for (int i = 0; i < s.num_envs; ++i) {
-      proposed = actions.col(i);
-      Guard& guard = *s.guards[i];
-      guard.Step(proposed, result);
-      const GuardRecord& rec = guard.record();
-      next_obs.col(i) = result.observation;
-      rewards[i] = result.reward + rec.penalty;
-      terminated[i] = result.terminated;
-      truncated[i] = result.truncated;
-      Running& r = s.running[i];
-      r.task_return += result.reward;
-      r.training_return += result.reward + rec.penalty;
-      r.length += 1;
-      r.contacts += rec.contact ? 1 : 0;
-      r.interventions += rec.interventions;
-      if (result.terminated || result.truncated) {
-        std::string row = std::to_string(s.step + i + 1) + "," + std::to_string(s.episodes) + ",";
-        AppendDouble(row, r.task_return);
-        row += ',';
-        AppendDouble(row, r.training_return);
-        row += ',' + std::to_string(r.length) + ',' + std::to_string(r.contacts) + ',' +
-               std::to_string(r.interventions) + (result.terminated ? ",1" : ",0") +
-               (result.truncated ? ",1" : ",0");
-        s.episode_rows.push_back(std::move(row));
-        ++s.episodes;
-        r = Running{};
-        s.envs[i]->Reset(std::nullopt, first);
-        after.col(i) = first;
-      } else {
-        after.col(i) = result.observation;
-      }
-    }
-    s.step += s.num_envs;
-    // 3. The agent sees its own proposed actions and the training rewards.
-    const bool update_due =
-        s.agent->Observe({s.obs, actions, rewards, next_obs, terminated, truncated});
-    s.obs.swap(after);
-    if (update_due) {
-      const auto metrics = s.agent->Update();
-      ++s.updates;
-      for (const auto& m : metrics) {
-        std::string row =
-            std::to_string(s.step) + "," + std::to_string(s.updates) + "," + m.name + ",";
-        AppendDouble(row, m.value);
-        s.update_rows.push_back(std::move(row));
-      }
-    }
-    // 4. Evaluation, checkpoints, progress and stop requests.
-    bool evaluated = false;
-    if (s.step >= s.next_eval) {
-      s.Evaluate();
-      evaluated = true;
-      while (s.next_eval <= s.step) s.next_eval += s.config.eval_every;
-    }
-    const bool checkpoint_due =
-        s.config.checkpoint_every > 0 ? s.step >= s.next_checkpoint : evaluated;
-    if (s.config.checkpoint_every > 0) {
-      while (s.next_checkpoint <= s.step) s.next_checkpoint += s.config.checkpoint_every;
-    }
-    if ((stop != nullptr && stop->load() != 0) || (stop_at_step > 0 && s.step >= stop_at_step)) {
-      stopped = true;
-      break;
-    }
-    if (checkpoint_due && s.step < s.config.steps) {
-      s.Checkpoint(s.out / "checkpoints" / "latest", s.wall_before + elapsed());
-    }
-    const auto now = clock::now();
-    if (progress_is_terminal ? now - last_print > std::chrono::milliseconds(250)
-                             : s.step >= next_line) {
-      report(false);
-      last_print = now;
-      next_line = s.step + std::max<std::int64_t>(1, s.config.steps / 10);
-    }
-  }
-
-  TrainResult r;
-  r.out = s.out;
-  if (stopped) {
-    s.Checkpoint(s.out / "checkpoints" / "latest", s.wall_before + elapsed());
-    report(true);
-    r.completed = false;
-  } else {
+  try {
+    stopped = s.Loop(stop, stop_at_step, wall, bar);
     // A final evaluation unless the last one was at this very step.
-    if (s.last_eval_step != s.step) s.Evaluate();
-    const double wall = s.wall_before + elapsed();
-    s.Checkpoint(s.out / "checkpoints" / "final", wall);
-    s.Checkpoint(s.out / "checkpoints" / "latest", wall);
-    s.WriteSummary(s.wall_before + elapsed());
-    report(true);
-    r.completed = true;
+    if (!stopped && st.last_eval_step != st.step) s.Evaluate();
+  } catch (const PluginCallError& e) {
+    throw Error(e.AtStep(st.step));
   }
-  r.steps = s.step;
-  r.final_eval_return = s.last_eval_mean.value_or(0.0);
-  r.steps_to_threshold = s.steps_to_threshold;
+  if (stopped) {
+    s.Checkpoint("latest", wall());
+  } else {
+    const double w = wall();
+    s.Checkpoint("final", w);
+    s.Checkpoint("latest", w);
+    s.WriteSummary(wall());
+  }
+  bar.Print(st.step, st.last_eval_mean, true);
+  TrainResult r;
+  r.out = s.folder.dir();
+  r.completed = !stopped;
+  r.steps = st.step;
+  r.final_eval_return = st.last_eval_mean.value_or(0.0);
+  r.steps_to_threshold = st.steps_to_threshold;
   return r;
+}
+
+void LoadRecordedPlugins(Registry& registry, const fs::path& out) {
+  const RunRecord r = RunFolder(out).ReadConfig();
+  std::vector<std::pair<PluginKind, const PluginRecord*>> all = {{PluginKind::kEnv, &r.env},
+                                                                 {PluginKind::kAgent, &r.agent}};
+  if (r.boundary) all.emplace_back(PluginKind::kBoundary, &*r.boundary);
+  for (const auto& i : r.interventions) all.emplace_back(PluginKind::kIntervention, &i);
+  for (const auto& [kind, p] : all) {
+    bool found = false;
+    for (const auto* e : registry.List(kind)) found = found || e->name == p->name;
+    if (found) continue;
+    if (!fs::exists(p->file)) {
+      throw PluginError(Who(kind, p->name) + " of run '" + out.string() +
+                        "' is not among the plugins found, and the file the run recorded, '" +
+                        p->file + "', no longer exists; give its new place with --plugin-path");
+    }
+    registry.AddFile(p->file);
+  }
 }
 
 EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episodes) {
   SPOTTER_THROW_UNLESS(episodes > 0, ParamError,
-                       "--episodes " + std::to_string(episodes) + " must be positive");
-  const json j = ReadJson(out / "config.json");
-  PluginChoice env_choice, agent_choice;
-  std::uint64_t seed = 0;
-  int threads = 1;
-  std::int64_t steps = 0;
-  try {
-    env_choice = ChoiceFromJson(j.at("env"));
-    agent_choice = ChoiceFromJson(j.at("agent"));
-    seed = j.at("seed");
-    threads = j.at("threads");
-    steps = j.at("steps");
-  } catch (const json::exception& e) {
-    throw Error("'" + (out / "config.json").string() +
-                "' is not a Spotter run configuration: " + e.what());
-  }
+                       "episodes = " + std::to_string(episodes) +
+                           " is not allowed; it must be "
+                           "at least 1");
+  const RunFolder folder(out);
+  const RunConfig config = folder.ReadConfig().ToRunConfig();
   EvalSummary summary;
-  summary.checkpoint = out / "checkpoints" / "final";
-  if (!fs::exists(summary.checkpoint)) summary.checkpoint = out / "checkpoints" / "latest";
-  if (!fs::exists(summary.checkpoint)) {
+  const auto checkpoint = folder.NewestCheckpoint();
+  if (!checkpoint) {
     throw Error("run folder '" + out.string() +
                 "' has no checkpoint (checkpoints/final or latest)");
   }
-  auto env = registry.Create<PluginKind::kEnv>(env_choice.name, env_choice.settings);
-  auto agent = registry.Create<PluginKind::kAgent>(agent_choice.name, agent_choice.settings);
-  agent->Initialize({env->observation_space(), env->action_space(), DeriveSeed(seed, kAgentStream),
-                     steps, threads});
-  agent->Load(summary.checkpoint / "agent");
-  const EvalStats stats = EvaluateEpisodes(*env, *agent, DeriveSeed(seed, kEvalStream), episodes);
-  summary.mean_return = stats.mean;
-  summary.std_return = stats.stddev;
-  summary.mean_length = stats.mean_length;
+  summary.checkpoint = *checkpoint;
+  auto env = registry.Create<PluginKind::kEnv>(config.env.name, config.env.settings);
+  auto agent = registry.Create<PluginKind::kAgent>(config.agent.name, config.agent.settings);
+  agent->Initialize({env->observation_space(), env->action_space(),
+                     DeriveSeed(config.seed, kAgentStream), config.steps, config.threads});
+  agent->Load(RunFolder::AgentDir(*checkpoint));
+  const EvalRow row = EvaluateEpisodes(*env, Who(PluginKind::kEnv, config.env.name), *agent,
+                                       Who(PluginKind::kAgent, config.agent.name),
+                                       DeriveSeed(config.seed, kEvalStream), episodes);
+  summary.mean_return = row.mean_return;
+  summary.std_return = row.std_return;
+  summary.mean_length = row.mean_length;
   summary.episodes = episodes;
   return summary;
 }

@@ -281,7 +281,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadTrain{"--env cartpole --agent random", "", "the option '--steps' is required"},
         BadTrain{"--agent random --steps 10", "", "the option '--env' is required"},
-        BadTrain{"--env cartpole --agent random --steps 0", "", "--steps 0 must be positive"},
+        BadTrain{"--env cartpole --agent random --steps 0", "", "steps = 0 is not allowed; it must be at least 1"},
         BadTrain{"--env cartpole --agent random --steps 10 --boundary nope", "",
                  "no boundary named 'nope'; available boundaries: height-band, joint-flex, "
                  "ring-angle"},
@@ -298,7 +298,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "--steps = 'lots' is not a whole number"},
         BadTrain{"", "env: [cartpole\n", "bad.yaml': line 2: end of sequence flow not found"},
         BadTrain{"--env cartpole --agent random --steps 10 --eval-episodes 0", "",
-                 "--eval-episodes 0 must be positive"},
+                 "eval-episodes = 0 is not allowed; it must be at least 1"},
         BadTrain{"--env cartpole --agent ppo --steps 10 --set agent.num_minibatches=3", "",
                  "agent 'ppo': 'num_steps * num_envs' must be divisible by 'num_minibatches' "
                  "(got 128 * 4 and 3)"},
@@ -357,8 +357,8 @@ TEST(Train, AnExistingRunIsNeverOverwritten) {
 
 TEST(Train, ResumeRefusesAnotherConfigurationAndANonRun) {
   const auto o = Spotter("train --resume /no/such/run");
-  EXPECT_NE(o.code, 0);
-  EXPECT_THAT(o.err, HasSubstr("/no/such/run/config.json"));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.err, HasSubstr("'/no/such/run' is not a run folder (no config.json)"));
   const auto out = RunDir("resume_conflict");
   ASSERT_EQ(Spotter(Train(out, "--steps 500")).code, 0);
   const auto c = Spotter("train --resume '" + out.string() + "' --env cartpole");

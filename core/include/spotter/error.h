@@ -45,6 +45,33 @@ class SPOTTER_API ContractError : public Error {
   ~ContractError() override;
 };
 
+/// A plugin's call that threw: who (kind and name), which call, and what it said. The host
+/// adds where (the step) when it reports it.
+class SPOTTER_API PluginCallError : public Error {
+ public:
+  PluginCallError(const std::string& who, const std::string& call, const std::string& what);
+  ~PluginCallError() override;
+  /// "boundary 'x' threw in Check at step 1234: what it said".
+  std::string AtStep(long long step) const;
+
+ private:
+  std::string who_, call_, what_;
+};
+
+/// Calls `f`, turning anything it throws into a PluginCallError naming `who` and `call`.
+template <class F>
+decltype(auto) CallPlugin(const std::string& who, const char* call, F&& f) {
+  try {
+    return f();
+  } catch (const PluginCallError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw PluginCallError(who, call, e.what());
+  } catch (...) {
+    throw PluginCallError(who, call, "an exception that is not a std::exception");
+  }
+}
+
 }  // namespace spotter
 
 /// Throws spotter::Error-derived `Type` with `message` unless `condition` holds. For conditions

@@ -1,8 +1,8 @@
 // The guard: a boundary and its interventions around one env, on the training path only.
 //
-// One step, as data (DESIGN.md): the agent proposes an action; the guard checks the boundary on
-// the current state; on contact it applies the interventions in order (they may replace the
-// action to execute or write the env's generalized state), counts the contact and charges the
+// One step, as data (docs/architecture.md): the agent proposes an action; the guard checks the
+// boundary on the current state; on contact it applies the interventions in order (they may replace
+// the action to execute or write the env's generalized state), counts the contact and charges the
 // penalty; then the env steps with the executed action. The penalty goes into the training
 // reward only; the agent learns from its own proposed action.
 #pragma once
@@ -17,7 +17,6 @@
 #include "spotter/env.h"
 #include "spotter/export.h"
 #include "spotter/intervention.h"
-#include "spotter/registry.h"
 
 namespace spotter {
 
@@ -37,7 +36,7 @@ class SPOTTER_API Guard {
   /// `*_who` strings name the plugins in messages ("env 'cartpole'").
   /// @throws CompatibilityError if the boundary or an intervention cannot work on `env`.
   Guard(Env& env, const std::string& env_who, Boundary* boundary, const std::string& boundary_who,
-        std::vector<Intervention*> interventions);
+        std::vector<Intervention*> interventions, std::vector<std::string> intervention_whos = {});
 
   /// Checks, intervenes and steps. `result.reward` stays the env's own (task) reward; the
   /// training reward is result.reward + record().penalty.
@@ -52,50 +51,12 @@ class SPOTTER_API Guard {
 
  private:
   Env& env_;
+  std::string env_who_, boundary_who_;
+  std::vector<std::string> intervention_whos_;
   Boundary* boundary_;
   std::vector<Intervention*> interventions_;
   GuardRecord record_;
   std::vector<std::string> warnings_;
-};
-
-/// A plugin by name, with `KEY=VALUE` settings.
-struct PluginChoice {
-  std::string name;
-  Settings settings;
-};
-
-/// A boundary and its interventions, resolved once from the registry, making one Guard per env
-/// instance (each with its own boundary and intervention objects).
-class SPOTTER_API GuardFactory {
- public:
-  /// Resolves the boundary (none: guards only pass actions through), the interventions by name
-  /// (empty: the boundary's defaults) and their settings ("KEY=VALUE" to every intervention
-  /// declaring KEY, "NAME.KEY=VALUE" to NAME only).
-  /// @throws PluginError or ParamError, for example a setting that reaches no intervention.
-  GuardFactory(const Registry& registry, const std::optional<PluginChoice>& boundary,
-               const std::vector<std::string>& interventions,
-               const Settings& intervention_settings);
-  ~GuardFactory();
-  GuardFactory(const GuardFactory&) = delete;
-  GuardFactory& operator=(const GuardFactory&) = delete;
-
-  /// A guard over `env`, owned by the factory. @throws CompatibilityError for a bad pairing.
-  Guard& Make(Env& env, const std::string& env_who);
-
-  bool has_boundary() const { return boundary_ != nullptr; }
-  const PluginEntry* boundary() const { return boundary_; }
-  const ParamValues& boundary_values() const { return boundary_values_; }
-  const std::vector<const PluginEntry*>& interventions() const { return interventions_; }
-  const std::vector<ParamValues>& intervention_values() const { return intervention_values_; }
-
- private:
-  const PluginEntry* boundary_ = nullptr;
-  ParamValues boundary_values_;
-  std::vector<const PluginEntry*> interventions_;
-  std::vector<ParamValues> intervention_values_;
-  std::vector<PluginPtr<Boundary>> boundary_objects_;
-  std::vector<PluginPtr<Intervention>> intervention_objects_;
-  std::vector<std::unique_ptr<Guard>> guards_;
 };
 
 }  // namespace spotter

@@ -73,6 +73,12 @@ SPOTTER_API std::vector<std::string> SplitList(const std::string& text);
 /// `KEY=VALUE` settings in the order given; later ones win.
 using Settings = std::vector<std::pair<std::string, std::string>>;
 
+/// A plugin by name, with `KEY=VALUE` settings.
+struct PluginChoice {
+  std::string name;
+  Settings settings;
+};
+
 /// Splits "KEY=VALUE". @throws ParamError naming `who` if there is no '=' or the key is empty.
 SPOTTER_API std::pair<std::string, std::string> SplitSetting(const std::string& who,
                                                              const std::string& text);

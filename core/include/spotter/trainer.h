@@ -5,16 +5,7 @@
 // hands every step to the agent and calls Update() when the agent asks. Every `eval_every` env
 // steps it runs `eval_episodes` deterministic episodes on a separate env instance that has no
 // boundary. Episode and evaluation rows, the resolved configuration, checkpoints and a summary
-// go to the run folder, every file written atomically:
-//
-//   config.json     the resolved configuration (plugins with name, version, file, every value)
-//   episodes.csv    step,episode,task_return,training_return,length,contacts,interventions,
-//                   terminated,truncated
-//   eval.csv        step,mean_return,std_return,episodes,mean_length
-//   updates.csv     step,update,name,value (the agent's metrics)
-//   summary.json    steps, wall_seconds, steps_per_second, final_eval_return, threshold,
-//                   steps_to_threshold, ...
-//   checkpoints/latest, checkpoints/final
+// go to the run folder (run_folder.h), every file written atomically.
 //
 // A stop request (SIGINT/SIGTERM in the CLI) ends the loop after the current step with a
 // checkpoint; Resume() continues from the latest checkpoint and, for envs that can save their
@@ -31,29 +22,11 @@
 #include <vector>
 
 #include "spotter/export.h"
-#include "spotter/guard.h"
-#include "spotter/params.h"
-#include "spotter/registry.h"
+#include "spotter/run_config.h"
 
 namespace spotter {
 
-/// Everything that decides a run's numbers.
-struct RunConfig {
-  PluginChoice env;
-  PluginChoice agent;
-  std::optional<PluginChoice> boundary;
-  /// Interventions by name, in the order they apply; empty with a boundary: its defaults.
-  std::vector<std::string> interventions;
-  /// Settings for the interventions: "KEY=VALUE" goes to every intervention that declares KEY,
-  /// "NAME.KEY=VALUE" to intervention NAME only. A setting that reaches none is an error.
-  Settings intervention_settings;
-  std::int64_t steps = 0;  ///< Env steps of training (all instances together).
-  std::uint64_t seed = 0;
-  std::int64_t eval_every = 5000;  ///< Env steps between evaluations.
-  int eval_episodes = 10;
-  int threads = 1;
-  std::int64_t checkpoint_every = 0;  ///< Env steps between checkpoints; 0: at each evaluation.
-};
+class Registry;
 
 /// How a training ended.
 struct TrainResult {
@@ -71,8 +44,11 @@ class SPOTTER_API Trainer {
   Trainer(const Registry& registry, RunConfig config, std::filesystem::path out);
   /// Reopens `out` to continue from its latest checkpoint (its config.json decides everything).
   /// `steps`, if given, replaces the planned number of steps. @throws Error naming the file.
+  /// A plugin whose file changed since the run began (another hash) is refused unless
+  /// `allow_changed_plugins`, with a warning then.
   static std::unique_ptr<Trainer> Resume(const Registry& registry, std::filesystem::path out,
-                                         std::optional<std::int64_t> steps = std::nullopt);
+                                         std::optional<std::int64_t> steps = std::nullopt,
+                                         bool allow_changed_plugins = false);
   ~Trainer();
 
   /// Trains until `steps` or until `*stop` becomes non-zero (or, if `stop_at_step` > 0, the
@@ -91,6 +67,11 @@ class SPOTTER_API Trainer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The plugins a run folder's config.json names that `registry` does not have: loaded from the
+/// files the run recorded. @throws PluginError naming the plugin and the file when that file
+/// has moved.
+SPOTTER_API void LoadRecordedPlugins(Registry& registry, const std::filesystem::path& out);
 
 /// Mean and standard deviation of the task return of `episodes` deterministic episodes of the
 /// final (else the latest) checkpoint of run `out`, on an env without boundary, seeded like the

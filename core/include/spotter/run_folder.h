@@ -1,0 +1,216 @@
+// The run folder: the one place that knows its files, their names, their CSV columns and JSON
+// fields, the checkpoints, the sweep's marker and lock, and how each is written (atomically).
+//
+//   config.json      RunRecord: the resolved configuration, with provenance and a format number
+//   episodes.csv     EpisodeRow per finished training episode
+//   eval.csv         EvalRow per evaluation (deterministic episodes without the boundary)
+//   updates.csv      UpdateRow per metric of each agent update
+//   summary.json     RunSummary, written when the training completes
+//   checkpoints/latest, checkpoints/final   CheckpointState (trainer.json), the agent's folder
+//                    and one state blob per env instance
+//   settings.json    SweepRunInfo, for runs that belong to a sweep
+//   run.yaml         the sweep's resolved train configuration for this run
+//   DONE, .lock, train.log, attempts.log    the sweep's marker, lock and logs
+//
+// Everything else asks this type; nothing else in core/ or apps/ spells these names.
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "spotter/export.h"
+#include "spotter/params.h"
+#include "spotter/run_config.h"
+#include "spotter/run_episode.h"
+
+namespace spotter {
+
+/// The run folder format this build writes. 1: folders written before the format was recorded
+/// (read the same way); 2: adds the format number and the provenance.
+inline constexpr int kRunFormat = 2;
+
+/// One finished training episode.
+struct EpisodeRow {
+  std::int64_t step = 0;  ///< Env steps (all instances) when it ended.
+  std::int64_t episode = 0;
+  EpisodeTotals totals;
+};
+/// One evaluation.
+struct EvalRow {
+  std::int64_t step = 0;
+  double mean_return = 0, std_return = 0;
+  int episodes = 0;
+  double mean_length = 0;
+};
+/// One metric of one agent update.
+struct UpdateRow {
+  std::int64_t step = 0, update = 0;
+  std::string name;
+  double value = 0;
+};
+
+/// A plugin as a run recorded it.
+struct PluginRecord {
+  std::string name, version, file;
+  std::string file_hash;  ///< FNV-1a 64 of the library's bytes, hex; empty in format 1.
+  std::vector<std::pair<std::string, ParamValue>> params;
+  PluginChoice Choice() const;  ///< Name and every value as a setting.
+};
+
+/// Where and with what a run was made.
+struct Provenance {
+  std::string commit;   ///< The source commit of this spotter build ("unknown" outside git).
+  std::string cpu;      ///< The CPU's model name.
+  std::string cpu_isa;  ///< Widest vector set the CPU has: avx512, avx2 or generic.
+};
+
+/// config.json.
+struct RunRecord {
+  int format = kRunFormat;
+  std::string spotter_version;
+  PluginRecord env, agent;
+  std::optional<PluginRecord> boundary;
+  std::vector<PluginRecord> interventions;
+  std::int64_t steps = 0;
+  std::uint64_t seed = 0;
+  std::int64_t eval_every = 0;
+  int eval_episodes = 0, threads = 1;
+  std::int64_t checkpoint_every = 0;
+  int num_envs = 1;
+  std::vector<std::string> plugin_files;  ///< Files loaded besides the default locations.
+  Provenance provenance;
+
+  /// The configuration to run again (resume, eval).
+  RunConfig ToRunConfig() const;
+  /// Everything that decides the numbers, flat and as text, without the seed, the thread count,
+  /// files and provenance: "env" -> "cartpole", "env:version" -> "1.0.0", "env.gravity" ->
+  /// "9.8", "boundary" -> "none" or a name, "interventions" -> "push,nudge",
+  /// "intervention.push.magnitude", "steps", "eval_every", ... Runs with equal settings are one
+  /// setting of an experiment.
+  std::map<std::string, std::string> Setting() const;
+};
+
+/// summary.json.
+struct RunSummary {
+  std::int64_t steps = 0;
+  double wall_seconds = 0, steps_per_second = 0, train_seconds = 0, train_steps_per_second = 0;
+  double eval_seconds = 0, checkpoint_seconds = 0;
+  std::optional<double> final_eval_return;
+  double threshold = 0;  ///< The env's reward_threshold().
+  std::optional<std::int64_t> steps_to_threshold;
+  std::int64_t episodes = 0, updates = 0, evaluations = 0;
+  std::uint64_t seed = 0;
+  std::string env, agent;
+  std::optional<std::string> boundary;
+  bool exact_resume = true;
+  std::string spotter_version;
+};
+
+/// checkpoints/NAME/trainer.json: the training loop's own state.
+struct CheckpointState {
+  std::int64_t step = 0, episodes = 0, updates = 0, next_eval = 0, next_checkpoint = 0;
+  std::int64_t episode_rows = 0, eval_rows = 0, update_rows = 0;
+  std::optional<double> last_eval_mean;
+  std::int64_t last_eval_step = -1;
+  std::optional<std::int64_t> steps_to_threshold;
+  std::vector<EpisodeTotals> running;             ///< Per env instance.
+  std::vector<std::vector<double>> observations;  ///< Per env instance; empty when not exact.
+  double wall_seconds = 0, eval_seconds = 0, checkpoint_seconds = 0;
+  bool exact = true;  ///< Every env saved its state.
+};
+
+/// settings.json: a sweep run's place in its sweep.
+struct SweepRunInfo {
+  std::string sweep_file, env, setting, panel, setting_id, run_id, shard;
+  int setting_index = 0, block = 0;
+  bool baseline = false;
+  std::uint64_t seed = 0;
+  std::size_t run_index = 0, runs_in_sweep = 0;
+  std::optional<double> threshold;  ///< The sweep file's sweep.threshold.
+  std::vector<std::pair<std::string, std::string>> assignments;
+  std::string config_text;  ///< The canonical text of the run's spec (what its id hashes).
+};
+
+/// The first eval step whose mean return reaches `threshold`.
+SPOTTER_API std::optional<std::int64_t> StepsToThreshold(const std::vector<EvalRow>& eval,
+                                                         double threshold);
+
+class SPOTTER_API RunFolder {
+ public:
+  explicit RunFolder(std::filesystem::path dir);
+  const std::filesystem::path& dir() const { return dir_; }
+
+  // ---- What is there.
+  bool HasConfig() const;
+  /// @throws ParamError "'DIR' is not a run folder (no config.json)" unless HasConfig().
+  void RequireRun() const;
+  bool HasSummary() const;
+  bool IsDone() const;      ///< The sweep's DONE marker.
+  bool IsFinished() const;  ///< summary.json and the final checkpoint.
+  /// checkpoints/NAME, or the copy a checkpoint swap left when it was interrupted.
+  std::optional<std::filesystem::path> FindCheckpoint(const std::string& name) const;
+  /// The final checkpoint, else the latest.
+  std::optional<std::filesystem::path> NewestCheckpoint() const;
+
+  // ---- Whole files.
+  void WriteConfig(const RunRecord& record) const;
+  RunRecord ReadConfig() const;  ///< @throws Error naming the file.
+  void WriteSummary(const RunSummary& summary) const;
+  RunSummary ReadSummary() const;
+  std::vector<EpisodeRow> ReadEpisodes() const;
+  std::vector<EvalRow> ReadEval() const;
+  void WriteSweepInfo(const SweepRunInfo& info) const;  ///< Once: kept if already there.
+  bool HasSweepInfo() const;
+  SweepRunInfo ReadSweepInfo() const;
+  void WriteRunSpec(const std::string& yaml) const;
+  std::filesystem::path RunSpecFile() const;
+
+  // ---- Tables as the trainer keeps them: rows of text, written whole with each checkpoint.
+  static std::string Format(const EpisodeRow& row);
+  static std::string Format(const EvalRow& row);
+  static std::string Format(const UpdateRow& row);
+  struct Tables {
+    std::vector<std::string> episodes, eval, updates;
+  };
+  void WriteTables(const Tables& tables) const;
+  /// The first rows of each table, as many as `state` recorded. @throws Error naming the file
+  /// when one holds fewer.
+  Tables ReadTables(const CheckpointState& state) const;
+
+  // ---- Checkpoints: written into a staging folder, then swapped in whole.
+  std::filesystem::path BeginCheckpoint(const std::string& name) const;  ///< The staging folder.
+  static std::filesystem::path AgentDir(const std::filesystem::path& checkpoint);
+  static std::filesystem::path EnvStateFile(const std::filesystem::path& checkpoint, int i);
+  static void WriteState(const std::filesystem::path& checkpoint, const CheckpointState& state);
+  static CheckpointState ReadState(const std::filesystem::path& checkpoint);
+  void CommitCheckpoint(const std::string& name) const;
+
+  // ---- The sweep's files.
+  void MarkDone(const std::string& host, const std::string& shard) const;
+  std::filesystem::path LogFile() const;
+  void AppendAttempt(const std::string& line) const;
+  /// Takes the folder's lock (fcntl, released by the kernel when the process ends). False when
+  /// another process holds it. @throws Error when the file system has no locks.
+  bool TryLock(const std::string& holder) const;
+  /// The pid of a live process holding the lock, if any.
+  std::optional<pid_t> LockHolder() const;
+  /// Removes what a run killed before its first checkpoint left (a fresh start).
+  void RemoveRunFiles() const;
+
+ private:
+  std::filesystem::path dir_;
+};
+
+/// Hex FNV-1a 64 of a file's bytes ("" if it cannot be read).
+SPOTTER_API std::string FileHash(const std::filesystem::path& file);
+/// This build's provenance and this machine's CPU.
+SPOTTER_API Provenance CurrentProvenance();
+
+}  // namespace spotter

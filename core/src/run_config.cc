@@ -1,0 +1,294 @@
+// The run configuration's defaults, validation and text form (see run_config.h).
+#include "spotter/run_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+#include "spotter/error.h"
+#include "spotter/format.h"
+#include "spotter/guard_factory.h"
+#include "spotter/registry.h"
+
+namespace spotter {
+namespace {
+
+bool StartsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::string Dashed(std::string key) {
+  for (char& c : key) c = c == '_' ? '-' : c;
+  return key;
+}
+
+bool IsScalarKey(const std::string& key) {
+  const auto& keys = TrainScalarKeys();
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+std::string Scalar(const YAML::Node& node, const std::string& who) {
+  if (!node.IsScalar()) throw ParamError(who + " must be a single value");
+  return node.Scalar();
+}
+
+std::string AllowedKeys(bool allow_sweep) {
+  std::string text = "env, agent, boundary, intervention, set";
+  for (const auto& k : TrainScalarKeys()) {
+    if (k != "env" && k != "agent" && k != "boundary") text += ", " + k;
+  }
+  return text + ", description" + (allow_sweep ? ", sweep" : "");
+}
+
+void ReadInterventions(TrainSpec& spec, const YAML::Node& node, const std::string& who) {
+  spec.interventions.clear();
+  if (node.IsSequence()) {
+    for (const auto& n : node) spec.interventions.push_back(Scalar(n, who));
+  } else {
+    spec.interventions = SplitList(Scalar(node, who));
+  }
+}
+
+void ReadSets(TrainSpec& spec, const YAML::Node& node, const std::string& who) {
+  auto put = [&](const std::string& key, const std::string& value) {
+    if (!IsSettingKey(key)) {
+      throw ParamError(who + ": '" + key +
+                       "' is not PREFIX.KEY with PREFIX env, agent, boundary or intervention");
+    }
+    spec.sets[key] = NormalizeValue(value);
+  };
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      put(key, Scalar(kv.second, who + "." + key));
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& n : node) {
+      const std::string entry = Scalar(n, who);
+      const auto eq = entry.find('=');
+      if (eq == std::string::npos)
+        throw ParamError(who + ": '" + entry + "' is not PREFIX.KEY=VALUE");
+      put(entry.substr(0, eq), entry.substr(eq + 1));
+    }
+  } else {
+    throw ParamError(who + " must map PREFIX.KEY to values");
+  }
+}
+
+/// One top-level key of a train file.
+void ReadTopLevel(TrainSpec& spec, const std::string& raw, const YAML::Node& value,
+                  const std::string& where, bool allow_sweep) {
+  const std::string key = Dashed(raw);
+  const std::string who = where + ": '" + key + "'";
+  if (key == "description" || (allow_sweep && key == "sweep")) return;
+  if (allow_sweep && (key == "seed" || key == "out")) {
+    throw ParamError(who + " is not allowed in a sweep file (" +
+                     (key == "seed" ? std::string("seeds come from sweep.seeds")
+                                    : std::string("run folders are named by the sweep; use "
+                                                  "--out DIR")) +
+                     ")");
+  }
+  if (key == "intervention" || key == "interventions") {
+    ReadInterventions(spec, value, who);
+  } else if (key == "set") {
+    ReadSets(spec, value, who);
+  } else if (IsScalarKey(key)) {
+    ApplyToSpec(spec, key, Scalar(value, who));
+  } else {
+    throw ParamError(where + ": unknown key '" + raw + "'; allowed: " + AllowedKeys(allow_sweep));
+  }
+}
+
+template <class T>
+T ParseWhole(const std::string& text, const std::string& who) {
+  T value{};
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+    throw ParamError(who + " = '" + text + "' is not a whole number" +
+                     (std::is_unsigned_v<T> ? " (0 or more)" : ""));
+  }
+  return value;
+}
+
+/// A setting PREFIX.KEY of `spec` into the choice it belongs to.
+void ApplySetting(RunConfig& config, const std::string& key, const std::string& value,
+                  const std::string& where) {
+  const auto dot = key.find('.');
+  const std::string prefix = key.substr(0, dot), rest = key.substr(dot + 1);
+  if (prefix == "env") {
+    config.env.settings.emplace_back(rest, value);
+  } else if (prefix == "agent") {
+    config.agent.settings.emplace_back(rest, value);
+  } else if (prefix == "intervention") {
+    config.intervention_settings.emplace_back(rest, value);
+  } else if (!config.boundary) {
+    throw ParamError(where + ": boundary." + rest + " is set without a boundary; name one (" +
+                     "'boundary' in a file, --boundary NAME on the command line)");
+  } else {
+    config.boundary->settings.emplace_back(rest, value);
+  }
+}
+
+void RequirePositive(std::int64_t value, const char* key, bool zero_allowed = false) {
+  if (value > 0 || (zero_allowed && value == 0)) return;
+  throw ParamError(std::string(key) + " = " + std::to_string(value) +
+                   " is not allowed; it must be " + (zero_allowed ? "0 or more" : "at least 1"));
+}
+
+}  // namespace
+
+const std::vector<std::string>& TrainScalarKeys() {
+  static const std::vector<std::string> kKeys = {
+      "env",           "agent",   "boundary",         "steps", "seed", "eval-every",
+      "eval-episodes", "threads", "checkpoint-every", "out"};
+  return kKeys;
+}
+
+const std::vector<std::string>& SettingPrefixes() {
+  static const std::vector<std::string> kPrefixes = {"env", "agent", "boundary", "intervention"};
+  return kPrefixes;
+}
+
+bool IsSettingKey(const std::string& key) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size()) return false;
+  const auto& p = SettingPrefixes();
+  return std::find(p.begin(), p.end(), key.substr(0, dot)) != p.end();
+}
+
+std::map<std::string, std::string> DefaultScalars() {
+  const RunConfig d;
+  return {{"eval-every", std::to_string(d.eval_every)},
+          {"eval-episodes", std::to_string(d.eval_episodes)},
+          {"threads", std::to_string(d.threads)},
+          {"checkpoint-every", std::to_string(d.checkpoint_every)}};
+}
+
+void CheckNumbers(const RunConfig& config) {
+  RequirePositive(config.steps, "steps");
+  RequirePositive(config.eval_every, "eval-every");
+  RequirePositive(config.eval_episodes, "eval-episodes");
+  RequirePositive(config.threads, "threads");
+  RequirePositive(config.checkpoint_every, "checkpoint-every", true);
+}
+
+void Validate(const Registry& registry, const RunConfig& config) {
+  CheckNumbers(config);
+  const PluginEntry& env = registry.Find(PluginKind::kEnv, config.env.name);
+  const ParamValues env_values = registry.Resolve(env, config.env.settings);
+  registry.Resolve(registry.Find(PluginKind::kAgent, config.agent.name), config.agent.settings);
+  GuardFactory guards(registry, config.boundary, config.interventions,
+                      config.intervention_settings);
+  auto instance = Registry::CreateFrom<PluginKind::kEnv>(env, env_values);
+  guards.Make(*instance, Who(PluginKind::kEnv, env.name));
+}
+
+std::string NormalizeValue(const std::string& text) {
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (!text.empty() && text[0] == '+') ++begin;
+  std::int64_t i = 0;
+  auto r = std::from_chars(begin, end, i);
+  if (r.ec == std::errc() && r.ptr == end && begin != end) return std::to_string(i);
+  double d = 0;
+  auto rd = std::from_chars(begin, end, d);
+  if (rd.ec == std::errc() && rd.ptr == end && begin != end) return FormatDouble(d);
+  return text;
+}
+
+void ApplyToSpec(TrainSpec& spec, const std::string& key, const std::string& value) {
+  if (key == "boundary" && value == "none") {
+    spec.scalars.erase("boundary");
+    spec.interventions.clear();
+    for (auto it = spec.sets.begin(); it != spec.sets.end();) {
+      const bool guard_key =
+          StartsWith(it->first, "boundary.") || StartsWith(it->first, "intervention.");
+      it = guard_key ? spec.sets.erase(it) : std::next(it);
+    }
+  } else if (key == "intervention") {
+    spec.interventions = SplitList(value);
+  } else if (IsScalarKey(key)) {
+    spec.scalars[key] = NormalizeValue(value);
+  } else {
+    spec.sets[key] = NormalizeValue(value);
+  }
+}
+
+TrainSpec ParseTrainSpec(const std::string& text, const std::string& where, bool allow_sweep) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ParamError(where + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  TrainSpec spec;
+  if (root.IsNull()) return spec;
+  if (!root.IsMap()) throw ParamError(where + ": the top level must be a mapping");
+  for (const auto& item : root) {
+    ReadTopLevel(spec, item.first.as<std::string>(), item.second, where, allow_sweep);
+  }
+  return spec;
+}
+
+TrainSpec LoadTrainSpec(const std::filesystem::path& file, bool allow_sweep) {
+  const std::string where = (allow_sweep ? "sweep file '" : "config '") + file.string() + "'";
+  std::ifstream in(file);
+  if (!in || std::filesystem::is_directory(file)) {
+    throw ParamError(where + ": cannot read the file");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseTrainSpec(text.str(), where, allow_sweep);
+}
+
+std::string TrainSpecYaml(const TrainSpec& spec) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  for (const auto& [k, v] : spec.scalars) out << YAML::Key << k << YAML::Value << v;
+  if (!spec.interventions.empty()) {
+    out << YAML::Key << "intervention" << YAML::Value << YAML::Flow << spec.interventions;
+  }
+  if (!spec.sets.empty()) {
+    out << YAML::Key << "set" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : spec.sets) out << YAML::Key << k << YAML::Value << v;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where) {
+  auto get = [&](const char* key) -> const std::string* {
+    auto it = spec.scalars.find(key);
+    return it == spec.scalars.end() ? nullptr : &it->second;
+  };
+  for (const char* required : {"env", "agent", "steps"}) {
+    if (get(required) == nullptr) throw ParamError(where + ": no '" + required + "' given");
+  }
+  RunConfig c;
+  c.env.name = *get("env");
+  c.agent.name = *get("agent");
+  if (const auto* b = get("boundary")) c.boundary = PluginChoice{*b, {}};
+  c.interventions = spec.interventions;
+  auto number = [&](const char* key, auto& field) {
+    if (const auto* t = get(key)) {
+      field = ParseWhole<std::remove_reference_t<decltype(field)>>(*t, where + ": " + key);
+    }
+  };
+  number("steps", c.steps);
+  number("seed", c.seed);
+  number("eval-every", c.eval_every);
+  number("eval-episodes", c.eval_episodes);
+  number("threads", c.threads);
+  number("checkpoint-every", c.checkpoint_every);
+  for (const auto& [key, value] : spec.sets) ApplySetting(c, key, value, where);
+  if (c.interventions.size() > 0 && !c.boundary) {
+    throw ParamError(where + ": interventions are given without a boundary");
+  }
+  return c;
+}
+
+}  // namespace spotter
