@@ -2,6 +2,7 @@
 #pragma once
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "spotter/error.h"
 #include "spotter/registry.h"
+#include "spotter/trainer.h"
 
 namespace spotter::cli {
 
@@ -45,6 +47,10 @@ struct PrefixedSettings {
 };
 PrefixedSettings SplitSettings(const std::vector<std::string>& sets,
                                const std::vector<std::string>& allowed);
+
+/// Trains until done or stopped (SIGINT and SIGTERM are stop requests) and prints the outcome:
+/// exit status 0, 128 + N after signal N, 3 after --stop-at-step.
+int RunTrainer(Trainer& trainer, const std::string& out, std::int64_t stop_at_step);
 
 int RunList(const std::vector<std::string>& args);
 int RunDescribe(const std::vector<std::string>& args);

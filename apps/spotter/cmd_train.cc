@@ -1,23 +1,21 @@
 // spotter train --env E --agent A [--boundary B] [--intervention I[,I...]] [--set P.K=V]...
 //               [--config FILE.yaml] --steps N [--seed S] [--out DIR] [--eval-every N]
 //               [--eval-episodes N] [--threads N] [--checkpoint-every N] [--resume DIR]
-// spotter eval --run DIR [--episodes N]
+// spotter eval [--run] DIR [--episodes N]
 //
-// A YAML config holds the same keys as the command line (env, agent, boundary, intervention,
-// set, steps, seed, out, eval-every, eval-episodes, threads, checkpoint-every); the command line
-// wins over it, and its --set values come after the file's.
+// A YAML config holds the same keys as the command line (the grammar and the defaults are
+// core's: spotter/run_config.h); the command line wins over it, and its --set values come after
+// the file's.
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <csignal>
 #include <iostream>
-#include <map>
-#include <set>
-#include <sstream>
 
 #include "cli.h"
 #include "spotter/format.h"
+#include "spotter/run_config.h"
+#include "spotter/run_folder.h"
 #include "spotter/trainer.h"
 
 namespace spotter::cli {
@@ -27,192 +25,123 @@ std::atomic<int> g_stop{0};
 
 void OnSignal(int signal) { g_stop.store(signal); }
 
-/// The keys a train config file may hold, normalized to the command line's spelling.
-struct FileConfig {
-  std::map<std::string, std::string> scalars;  // env, agent, boundary, steps, ...
-  std::vector<std::string> interventions;
+/// The train command's options, as given (text, so that core parses every number).
+struct TrainOptions {
+  CommonOptions common;
+  std::map<std::string, std::string> scalars;  // the single-valued train keys given
+  std::string intervention, config_file, resume;
   std::vector<std::string> sets;
+  std::int64_t stop_at_step = 0;
+  bool allow_changed_plugins = false;
 };
 
-std::string ScalarText(const YAML::Node& node, const std::string& who) {
-  if (!node.IsScalar()) throw UsageError(who + " must be a single value");
-  return node.Scalar();
+po::options_description TrainDescription(TrainOptions& o) {
+  const RunConfig d;
+  po::options_description desc("options");
+  auto text = [&](const char* key, const std::string& doc) {
+    desc.add_options()(key, po::value<std::string>()->notifier([&o, key](const std::string& v) {
+      o.scalars[key] = v;
+    }),
+                       doc.c_str());
+  };
+  text("env", "env plugin");
+  text("agent", "agent plugin");
+  text("boundary", "boundary plugin (training only, never evaluation)");
+  text("steps", "env steps of training");
+  text("seed", "seed of everything random in the run (default " + std::to_string(d.seed) + ")");
+  text("out", "run folder (default runs/ENV-AGENT[-BOUNDARY]-sSEED)");
+  text("eval-every",
+       "env steps between evaluations, deterministic and without boundary "
+       "(default " +
+           std::to_string(d.eval_every) + ")");
+  text("eval-episodes",
+       "episodes per evaluation (default " + std::to_string(d.eval_episodes) + ")");
+  text("threads", "CPU threads for the agent (default " + std::to_string(d.threads) + ")");
+  text("checkpoint-every", "env steps between checkpoints (default 0: at each evaluation)");
+  desc.add_options()("intervention", po::value(&o.intervention),
+                     "interventions on contact, in order (I[,I...]); default: the boundary's own")(
+      "set", po::value(&o.sets)->composing(),
+      "PREFIX.KEY=VALUE with PREFIX env, agent, boundary or intervention[.NAME] (repeatable)")(
+      "config", po::value(&o.config_file), "YAML file with the same keys; the command line wins")(
+      "resume", po::value(&o.resume), "continue the run in this folder from its latest checkpoint")(
+      "allow-changed-plugins", po::bool_switch(&o.allow_changed_plugins),
+      "with --resume: go on although a plugin's file changed since the run began")(
+      "stop-at-step", po::value(&o.stop_at_step)->default_value(0),
+      "stop as an interrupt would, once this many steps are done (for testing --resume)");
+  AddCommonOptions(desc, o.common);
+  return desc;
 }
 
-FileConfig ReadConfigFile(const std::string& file) {
-  static const std::set<std::string> kScalars = {
-      "env", "agent",      "boundary",      "steps",   "seed",
-      "out", "eval-every", "eval-episodes", "threads", "checkpoint-every"};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw UsageError("config '" + file + "': cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw UsageError("config '" + file + "': line " + std::to_string(e.mark.line + 1) + ": " +
-                     e.msg);
+/// The file's spec with the command line over it.
+TrainSpec CommandLineSpec(const TrainOptions& o, const po::variables_map& vm) {
+  TrainSpec spec;
+  if (!o.config_file.empty()) spec = LoadTrainSpec(o.config_file);
+  for (const auto& [key, value] : o.scalars) ApplyToSpec(spec, key, value);
+  if (vm.count("intervention")) spec.interventions = SplitList(o.intervention);
+  SplitSettings(o.sets, SettingPrefixes());  // the form of each --set, with its own message
+  for (const auto& text : o.sets) {
+    const auto eq = text.find('=');
+    spec.sets[text.substr(0, eq)] = NormalizeValue(text.substr(eq + 1));
   }
-  FileConfig out;
-  if (root.IsNull()) return out;
-  if (!root.IsMap()) throw UsageError("config '" + file + "': the top level must be a mapping");
-  for (const auto& item : root) {
-    std::string key = item.first.as<std::string>();
-    for (char& c : key) c = c == '_' ? '-' : c;
-    const std::string who = "config '" + file + "': '" + key + "'";
-    if (key == "description" || key == "sweep") continue;  // notes, and the sweeps' own keys
-    if (kScalars.count(key)) {
-      out.scalars[key] = ScalarText(item.second, who);
-    } else if (key == "intervention" || key == "interventions") {
-      if (item.second.IsSequence()) {
-        for (const auto& n : item.second) out.interventions.push_back(ScalarText(n, who));
-      } else {
-        out.interventions = SplitList(ScalarText(item.second, who));
-      }
-    } else if (key == "set") {
-      if (item.second.IsMap()) {
-        for (const auto& kv : item.second) {
-          out.sets.push_back(kv.first.as<std::string>() + "=" + ScalarText(kv.second, who));
-        }
-      } else if (item.second.IsSequence()) {
-        for (const auto& n : item.second) out.sets.push_back(ScalarText(n, who));
-      } else {
-        throw UsageError(who + " must map PREFIX.KEY to values");
-      }
-    } else {
-      throw UsageError("config '" + file + "': unknown key '" + item.first.as<std::string>() +
-                       "'; allowed: env, agent, boundary, intervention, set, steps, seed, out, "
-                       "eval-every, eval-episodes, threads, checkpoint-every, description");
+  for (const char* key : {"env", "agent", "steps"}) {
+    if (!spec.scalars.count(key)) {
+      throw UsageError(std::string("the option '--") + key + "' is required (or '" + key +
+                       "' in --config)");
     }
   }
-  return out;
+  return spec;
 }
 
-template <class T>
-T ParseNumber(const std::string& text, const std::string& who) {
-  T value{};
-  std::istringstream in(text);
-  in >> value;
-  if (!in || !in.eof()) throw UsageError(who + " = '" + text + "' is not a whole number");
-  return value;
+std::unique_ptr<Trainer> NewRun(const Registry& registry, const TrainOptions& o,
+                                const po::variables_map& vm, std::string& out) {
+  const TrainSpec spec = CommandLineSpec(o, vm);
+  RunConfig config = ToRunConfig(spec, "");
+  for (const auto& p : o.common.plugin_paths) config.plugin_files.emplace_back(p);
+  auto it = spec.scalars.find("out");
+  if (it != spec.scalars.end()) {
+    out = it->second;
+  } else {
+    out = "runs/" + config.env.name + "-" + config.agent.name +
+          (config.boundary ? "-" + config.boundary->name : "") + "-s" + std::to_string(config.seed);
+  }
+  return std::make_unique<Trainer>(registry, config, out);
+}
+
+std::unique_ptr<Trainer> ResumeRun(Registry& registry, const TrainOptions& o) {
+  // Resuming: the run folder's config.json decides; only --steps may extend the plan.
+  for (const char* key : {"env", "agent", "boundary", "seed", "out", "eval-every", "eval-episodes",
+                          "threads", "checkpoint-every"}) {
+    if (o.scalars.count(key)) {
+      throw UsageError(std::string("--resume takes its configuration from the run folder; --") +
+                       key + " is not allowed with it (only --steps, to change the plan)");
+    }
+  }
+  if (!o.intervention.empty() || !o.sets.empty() || !o.config_file.empty()) {
+    throw UsageError(std::string("--resume takes its configuration from the run folder; --") +
+                     (!o.sets.empty()          ? "set"
+                      : !o.config_file.empty() ? "config"
+                                               : "intervention") +
+                     " is not allowed with it (only --steps, to change the plan)");
+  }
+  LoadRecordedPlugins(registry, o.resume);
+  std::optional<std::int64_t> steps;
+  if (o.scalars.count("steps")) {
+    steps =
+        ToRunConfig({{{"env", "-"}, {"agent", "-"}, {"steps", o.scalars.at("steps")}}, {}, {}}, "")
+            .steps;
+  }
+  return Trainer::Resume(registry, o.resume, steps, o.allow_changed_plugins);
 }
 
 }  // namespace
 
-int RunTrain(const std::vector<std::string>& args) {
-  CommonOptions common;
-  std::string env, agent, boundary, intervention, config_file, out, resume;
-  std::vector<std::string> sets;
-  std::int64_t steps = 0, eval_every = 5000, checkpoint_every = 0, stop_at_step = 0;
-  std::uint64_t seed = 0;
-  int eval_episodes = 10, threads = 1;
-  po::options_description desc("options");
-  desc.add_options()("env", po::value(&env), "env plugin")("agent", po::value(&agent),
-                                                           "agent plugin")(
-      "boundary", po::value(&boundary), "boundary plugin (training only, never evaluation)")(
-      "intervention", po::value(&intervention),
-      "interventions on contact, in order (I[,I...]); default: the boundary's own")(
-      "set", po::value(&sets)->composing(),
-      "PREFIX.KEY=VALUE with PREFIX env, agent, boundary or intervention[.NAME] (repeatable)")(
-      "config", po::value(&config_file), "YAML file with the same keys; the command line wins")(
-      "steps", po::value(&steps), "env steps of training")(
-      "seed", po::value(&seed)->default_value(0), "seed of everything random in the run")(
-      "out", po::value(&out), "run folder (default runs/ENV-AGENT[-BOUNDARY]-sSEED)")(
-      "eval-every", po::value(&eval_every)->default_value(5000),
-      "env steps between evaluations (deterministic, without boundary)")(
-      "eval-episodes", po::value(&eval_episodes)->default_value(10), "episodes per evaluation")(
-      "threads", po::value(&threads)->default_value(1), "CPU threads for the agent")(
-      "checkpoint-every", po::value(&checkpoint_every)->default_value(0),
-      "env steps between checkpoints (0: at each evaluation)")(
-      "resume", po::value(&resume), "continue the run in this folder from its latest checkpoint")(
-      "stop-at-step", po::value(&stop_at_step)->default_value(0),
-      "stop as an interrupt would, once this many steps are done (for testing --resume)");
-  AddCommonOptions(desc, common);
-  po::variables_map vm;
-  if (Parse(args, desc,
-            "usage: spotter train --env E --agent A [--boundary B] [--intervention I[,I...]] "
-            "[--set PREFIX.KEY=VALUE]... [--config FILE.yaml] --steps N [--seed S] [--out DIR]\n"
-            "       spotter train --resume DIR [--steps N]",
-            vm)) {
-    return 0;
-  }
-  auto registry = LoadRegistry(common, std::cerr);
-  std::unique_ptr<Trainer> trainer;
-
-  if (!resume.empty()) {
-    // Resuming: the run folder's config.json decides; only --steps may extend the plan.
-    for (const char* key : {"env", "agent", "boundary", "intervention", "set", "config", "out"}) {
-      if (vm.count(key)) {
-        throw UsageError(std::string("--resume takes its configuration from the run folder; --") +
-                         key + " is not allowed with it (only --steps, to change the plan)");
-      }
-    }
-    std::optional<std::int64_t> new_steps;
-    if (vm.count("steps")) new_steps = steps;
-    trainer = Trainer::Resume(*registry, resume, new_steps);
-    out = resume;
-  } else {
-    // The file first, then the command line over it.
-    FileConfig file;
-    if (!config_file.empty()) file = ReadConfigFile(config_file);
-    auto pick = [&](const char* key, std::string& value) {
-      if (!vm.count(key) || vm[key].defaulted()) {
-        auto it = file.scalars.find(key);
-        if (it != file.scalars.end()) value = it->second;
-      }
-    };
-    std::string steps_text = vm.count("steps") ? std::to_string(steps) : "";
-    std::string seed_text = std::to_string(seed), eval_every_text = std::to_string(eval_every),
-                eval_episodes_text = std::to_string(eval_episodes),
-                threads_text = std::to_string(threads),
-                checkpoint_text = std::to_string(checkpoint_every);
-    pick("env", env);
-    pick("agent", agent);
-    pick("boundary", boundary);
-    pick("out", out);
-    pick("steps", steps_text);
-    pick("seed", seed_text);
-    pick("eval-every", eval_every_text);
-    pick("eval-episodes", eval_episodes_text);
-    pick("threads", threads_text);
-    pick("checkpoint-every", checkpoint_text);
-    if (env.empty()) throw UsageError("the option '--env' is required (or 'env' in --config)");
-    if (agent.empty())
-      throw UsageError("the option '--agent' is required (or 'agent' in --config)");
-    if (steps_text.empty()) {
-      throw UsageError("the option '--steps' is required (or 'steps' in --config)");
-    }
-
-    RunConfig config;
-    config.steps = ParseNumber<std::int64_t>(steps_text, "--steps");
-    config.seed = ParseNumber<std::uint64_t>(seed_text, "--seed");
-    config.eval_every = ParseNumber<std::int64_t>(eval_every_text, "--eval-every");
-    config.eval_episodes = ParseNumber<int>(eval_episodes_text, "--eval-episodes");
-    config.threads = ParseNumber<int>(threads_text, "--threads");
-    config.checkpoint_every = ParseNumber<std::int64_t>(checkpoint_text, "--checkpoint-every");
-    std::vector<std::string> all_sets = file.sets;
-    all_sets.insert(all_sets.end(), sets.begin(), sets.end());
-    const auto split = SplitSettings(all_sets, {"env", "agent", "boundary", "intervention"});
-    config.env = {env, split.env};
-    config.agent = {agent, split.agent};
-    if (!boundary.empty())
-      config.boundary = PluginChoice{boundary, split.boundary};
-    else if (!split.boundary.empty()) {
-      throw UsageError("--set boundary." + split.boundary[0].first + " needs --boundary NAME");
-    }
-    config.interventions = vm.count("intervention") ? SplitList(intervention) : file.interventions;
-    config.intervention_settings = split.intervention;
-    if (out.empty()) {
-      out = "runs/" + env + "-" + agent + (boundary.empty() ? "" : "-" + boundary) + "-s" +
-            std::to_string(config.seed);
-    }
-    trainer = std::make_unique<Trainer>(*registry, config, out);
-  }
-
-  for (const auto& w : trainer->warnings()) std::cerr << "spotter train: warning: " << w << '\n';
+int RunTrainer(Trainer& trainer, const std::string& out, std::int64_t stop_at_step) {
+  for (const auto& w : trainer.warnings()) std::cerr << "spotter train: warning: " << w << '\n';
+  g_stop.store(0);
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const TrainResult result =
-      trainer->Run(&g_stop, &std::cerr, ::isatty(STDERR_FILENO) != 0, stop_at_step);
+      trainer.Run(&g_stop, &std::cerr, ::isatty(STDERR_FILENO) != 0, stop_at_step);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!result.completed) {
@@ -228,20 +157,39 @@ int RunTrain(const std::vector<std::string>& args) {
   return 0;
 }
 
+int RunTrain(const std::vector<std::string>& args) {
+  TrainOptions o;
+  const po::options_description desc = TrainDescription(o);
+  po::variables_map vm;
+  if (Parse(args, desc,
+            "usage: spotter train --env E --agent A [--boundary B] [--intervention I[,I...]] "
+            "[--set PREFIX.KEY=VALUE]... [--config FILE.yaml] --steps N [--seed S] [--out DIR]\n"
+            "       spotter train --resume DIR [--steps N]",
+            vm)) {
+    return 0;
+  }
+  auto registry = LoadRegistry(o.common, std::cerr);
+  std::string out = o.resume;
+  std::unique_ptr<Trainer> trainer =
+      o.resume.empty() ? NewRun(*registry, o, vm, out) : ResumeRun(*registry, o);
+  return RunTrainer(*trainer, out, o.stop_at_step);
+}
+
 int RunEval(const std::vector<std::string>& args) {
   CommonOptions common;
   std::string run;
   int episodes = 100;
   po::options_description desc("options");
-  desc.add_options()("run", po::value(&run)->required(), "run folder")(
+  desc.add_options()("run", po::value(&run)->required(), "run folder (positional)")(
       "episodes", po::value(&episodes)->default_value(100), "deterministic episodes to run");
   AddCommonOptions(desc, common);
+  po::positional_options_description positional;
+  positional.add("run", 1);
   po::variables_map vm;
-  if (Parse(args, desc, "usage: spotter eval --run DIR [--episodes N]", vm)) return 0;
-  if (!std::filesystem::exists(std::filesystem::path(run) / "config.json")) {
-    throw UsageError("--run '" + run + "' is not a run folder (no config.json)");
-  }
+  if (Parse(args, desc, "usage: spotter eval DIR [--episodes N]", vm, &positional)) return 0;
+  RunFolder(run).RequireRun();
   auto registry = LoadRegistry(common, std::cerr);
+  LoadRecordedPlugins(*registry, run);
   const EvalSummary s = EvaluateRun(*registry, run, episodes);
   std::cout << "eval " << run << " (" << s.checkpoint.filename().string() << "): mean return "
             << FormatDouble(std::round(s.mean_return * 1000) / 1000) << " ± "

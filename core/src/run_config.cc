@@ -38,7 +38,10 @@ std::string Scalar(const YAML::Node& node, const std::string& who) {
 std::string AllowedKeys(bool allow_sweep) {
   std::string text = "env, agent, boundary, intervention, set";
   for (const auto& k : TrainScalarKeys()) {
-    if (k != "env" && k != "agent" && k != "boundary") text += ", " + k;
+    const bool sweep_names_it = k == "seed" || k == "out";
+    if (k != "env" && k != "agent" && k != "boundary" && !(allow_sweep && sweep_names_it)) {
+      text += ", " + k;
+    }
   }
   return text + ", description" + (allow_sweep ? ", sweep" : "");
 }
@@ -83,7 +86,8 @@ void ReadTopLevel(TrainSpec& spec, const std::string& raw, const YAML::Node& val
                   const std::string& where, bool allow_sweep) {
   const std::string key = Dashed(raw);
   const std::string who = where + ": '" + key + "'";
-  if (key == "description" || (allow_sweep && key == "sweep")) return;
+  // A sweep section is a sweep's business: a train reads the file's base configuration.
+  if (key == "description" || key == "sweep") return;
   if (allow_sweep && (key == "seed" || key == "out")) {
     throw ParamError(who + " is not allowed in a sweep file (" +
                      (key == "seed" ? std::string("seeds come from sweep.seeds")
@@ -125,7 +129,7 @@ void ApplySetting(RunConfig& config, const std::string& key, const std::string& 
   } else if (prefix == "intervention") {
     config.intervention_settings.emplace_back(rest, value);
   } else if (!config.boundary) {
-    throw ParamError(where + ": boundary." + rest + " is set without a boundary; name one (" +
+    throw ParamError(where + "boundary." + rest + " is set without a boundary; name one (" +
                      "'boundary' in a file, --boundary NAME on the command line)");
   } else {
     config.boundary->settings.emplace_back(rest, value);
@@ -260,13 +264,14 @@ std::string TrainSpecYaml(const TrainSpec& spec) {
   return std::string(out.c_str()) + "\n";
 }
 
-RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where) {
+RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where_name) {
+  const std::string where = where_name.empty() ? "" : where_name + ": ";
   auto get = [&](const char* key) -> const std::string* {
     auto it = spec.scalars.find(key);
     return it == spec.scalars.end() ? nullptr : &it->second;
   };
   for (const char* required : {"env", "agent", "steps"}) {
-    if (get(required) == nullptr) throw ParamError(where + ": no '" + required + "' given");
+    if (get(required) == nullptr) throw ParamError(where + "no '" + required + "' given");
   }
   RunConfig c;
   c.env.name = *get("env");
@@ -275,7 +280,7 @@ RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where) {
   c.interventions = spec.interventions;
   auto number = [&](const char* key, auto& field) {
     if (const auto* t = get(key)) {
-      field = ParseWhole<std::remove_reference_t<decltype(field)>>(*t, where + ": " + key);
+      field = ParseWhole<std::remove_reference_t<decltype(field)>>(*t, where + key);
     }
   };
   number("steps", c.steps);
@@ -286,7 +291,7 @@ RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where) {
   number("checkpoint-every", c.checkpoint_every);
   for (const auto& [key, value] : spec.sets) ApplySetting(c, key, value, where);
   if (c.interventions.size() > 0 && !c.boundary) {
-    throw ParamError(where + ": interventions are given without a boundary");
+    throw ParamError(where + "interventions are given without a boundary");
   }
   return c;
 }

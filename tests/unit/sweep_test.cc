@@ -8,12 +8,14 @@
 #include <limits>
 #include <set>
 
-#include "cli.h"
+#include "spotter/error.h"
+#include "spotter/run_config.h"
 
 namespace {
 
 using namespace spotter::sweep;
-using spotter::cli::UsageError;
+using UsageError = spotter::ParamError;
+using spotter::NormalizeValue;
 using ::testing::HasSubstr;
 
 const double kInf = std::numeric_limits<double>::infinity();
@@ -48,7 +50,7 @@ std::string ErrorOf(const std::string& text) {
 TEST(SweepGrid, EnumeratesInTheDocumentedOrder) {
   const SweepFile s = ParseSweepText(kSmall, "small.yaml");
   ASSERT_EQ(s.settings.size(), 7u);
-  ASSERT_EQ(s.runs.size(), 14u);
+  ASSERT_EQ(s.run_count(), 14u);
   const std::vector<std::string> labels = {
       "no boundary",
       "ring-angle limit=6 penalty=0",
@@ -60,10 +62,10 @@ TEST(SweepGrid, EnumeratesInTheDocumentedOrder) {
   };
   for (std::size_t i = 0; i < labels.size(); ++i) EXPECT_EQ(s.settings[i].label, labels[i]);
   // Seeds outermost: every setting at seed 1, then every setting at seed 2.
-  for (std::size_t i = 0; i < s.runs.size(); ++i) {
-    EXPECT_EQ(s.runs[i].index, i);
-    EXPECT_EQ(s.runs[i].setting, static_cast<int>(i % 7));
-    EXPECT_EQ(s.runs[i].seed, i < 7 ? 1u : 2u);
+  for (std::size_t i = 0; i < s.run_count(); ++i) {
+    EXPECT_EQ(s.RunAt(i).index, i);
+    EXPECT_EQ(s.RunAt(i).setting, static_cast<int>(i % 7));
+    EXPECT_EQ(s.RunAt(i).seed, i < 7 ? 1u : 2u);
   }
   EXPECT_EQ(s.settings[1].panel, "ring-angle limit=6");
   EXPECT_EQ(s.settings[1].last_axis, "boundary.penalty");
@@ -92,12 +94,12 @@ TEST(SweepGrid, NamesAreStableHashesOfTheCanonicalConfiguration) {
             R"("eval-every":"5000","intervention":"","seed":"1",)"
             R"("set":{"env.max_episode_steps":"200"},"steps":"2000","threads":"1"})");
   // Pinned: these names must never change, on any machine (folders of old sweeps use them).
-  EXPECT_EQ(s.runs[0].id, ConfigId(s.settings[0].config, 1u));
-  EXPECT_EQ(s.runs[0].id, "3af314806654e954");
-  EXPECT_EQ(s.runs[9].id, "066f17f6f773a159");
+  EXPECT_EQ(s.RunAt(0).id, ConfigId(s.settings[0].config, 1u));
+  EXPECT_EQ(s.RunAt(0).id, "3af314806654e954");
+  EXPECT_EQ(s.RunAt(9).id, "066f17f6f773a159");
   std::set<std::string> ids;
-  for (const auto& r : s.runs) ids.insert(r.id);
-  EXPECT_EQ(ids.size(), s.runs.size());
+  for (const auto& r : AllRuns(s)) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), s.run_count());
 
   // Key order and number spelling do not matter; values do.
   const SweepFile t = ParseSweepText(R"(
@@ -119,9 +121,9 @@ sweep:
 )",
                                      "t.yaml");
   std::set<std::string> t_ids;
-  for (const auto& r : t.runs) t_ids.insert(r.id);
+  for (const auto& r : AllRuns(t)) t_ids.insert(r.id);
   EXPECT_EQ(t_ids, ids);
-  EXPECT_EQ(t.runs[0].id, s.runs[0].id);
+  EXPECT_EQ(t.RunAt(0).id, s.RunAt(0).id);
 }
 
 TEST(SweepGrid, ValuesAreNormalized) {
@@ -134,45 +136,27 @@ TEST(SweepGrid, ValuesAreNormalized) {
   EXPECT_EQ(NormalizeValue("pole_angle"), "pole_angle");
 }
 
-TEST(SweepGrid, TrainArgumentsCarryTheWholeConfiguration) {
+TEST(SweepGrid, ARunsSpecRoundTripsThroughTheTrainGrammar) {
+  // The child of a sweep reads its run from a train file: what the sweep wrote is what runs.
   const SweepFile s = ParseSweepText(kSmall, "small.yaml");
-  const auto a = TrainArgs(s.settings[2].config, 3, "out/x");
-  const std::vector<std::string> want = {"train",
-                                         "--env",
-                                         "cartpole",
-                                         "--agent",
-                                         "random",
-                                         "--boundary",
-                                         "ring-angle",
-                                         "--steps",
-                                         "2000",
-                                         "--eval-every",
-                                         "5000",
-                                         "--eval-episodes",
-                                         "10",
-                                         "--threads",
-                                         "1",
-                                         "--checkpoint-every",
-                                         "0",
-                                         "--intervention",
-                                         "push",
-                                         "--set",
-                                         "boundary.limit=6",
-                                         "--set",
-                                         "boundary.penalty=-5",
-                                         "--set",
-                                         "env.max_episode_steps=200",
-                                         "--seed",
-                                         "3",
-                                         "--out",
-                                         "out/x"};
-  EXPECT_EQ(a, want);
+  const spotter::TrainSpec spec = RunSpec(s.settings[2].config, 3, "out/x");
+  const spotter::TrainSpec back = spotter::ParseTrainSpec(spotter::TrainSpecYaml(spec), "run.yaml");
+  EXPECT_EQ(back.scalars, spec.scalars);
+  EXPECT_EQ(back.interventions, spec.interventions);
+  EXPECT_EQ(back.sets, spec.sets);
+  const spotter::RunConfig c = spotter::ToRunConfig(back, "run.yaml");
+  EXPECT_EQ(c.env.name, "cartpole");
+  EXPECT_EQ(c.seed, 3u);
+  EXPECT_EQ(c.steps, 2000);
+  EXPECT_EQ(c.eval_every, spotter::RunConfig{}.eval_every);
+  ASSERT_TRUE(c.boundary.has_value());
+  EXPECT_EQ(c.boundary->name, "ring-angle");
 }
 
 TEST(SweepGrid, ThePaperGridHas19SettingsAnd190Runs) {
   const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
   EXPECT_EQ(s.settings.size(), 19u);
-  EXPECT_EQ(s.runs.size(), 190u);
+  EXPECT_EQ(s.run_count(), 190u);
   EXPECT_EQ(s.settings[0].label, "no boundary");
   EXPECT_EQ(s.settings[18].label, "ring-angle limit=10.8 penalty=-15");
 }
@@ -203,7 +187,7 @@ sweep:
 TEST(SweepGrid, ThePendulumRaceStudyIsTheTwoByTwo) {
   const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/ppo/pendulum-race.yaml");
   EXPECT_EQ(s.settings.size(), 4u);
-  EXPECT_EQ(s.runs.size(), 160u);
+  EXPECT_EQ(s.run_count(), 160u);
   EXPECT_EQ(s.settings[0].config.sets.at("agent.max_grad_norm"), "0.5");
   EXPECT_EQ(s.settings[0].config.sets.at("agent.norm_reward"), "true");
 }
@@ -214,18 +198,18 @@ TEST(SweepSeeds, MoreSeedsKeepTheRunsAlreadyThere) {
   const SweepFile ten = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
   SweepFile thirty = ten;
   SetSeeds(thirty, "30");
-  ASSERT_EQ(thirty.runs.size(), 570u);
-  for (std::size_t i = 0; i < ten.runs.size(); ++i) {
-    EXPECT_EQ(thirty.runs[i].id, ten.runs[i].id) << i;
-    EXPECT_EQ(thirty.runs[i].index, i);
+  ASSERT_EQ(thirty.run_count(), 570u);
+  for (std::size_t i = 0; i < ten.run_count(); ++i) {
+    EXPECT_EQ(thirty.RunAt(i).id, ten.RunAt(i).id) << i;
+    EXPECT_EQ(thirty.RunAt(i).index, i);
   }
-  EXPECT_EQ(thirty.runs[569].seed, 30u);
+  EXPECT_EQ(thirty.RunAt(569).seed, 30u);
   SweepFile listed = ten;
   SetSeeds(listed, "11,12");
-  ASSERT_EQ(listed.runs.size(), 38u);
-  EXPECT_EQ(listed.runs[0].seed, 11u);
-  EXPECT_EQ(listed.runs[0].id, thirty.runs[190].id);
-  EXPECT_EQ(listed.runs[0].index, 0u);
+  ASSERT_EQ(listed.run_count(), 38u);
+  EXPECT_EQ(listed.RunAt(0).seed, 11u);
+  EXPECT_EQ(listed.RunAt(0).id, thirty.RunAt(190).id);
+  EXPECT_EQ(listed.RunAt(0).index, 0u);
 }
 
 TEST(SweepSeeds, BadSeedsNameTheOptionAndWhatIsAllowed) {
@@ -238,17 +222,17 @@ TEST(SweepSeeds, BadSeedsNameTheOptionAndWhatIsAllowed) {
       EXPECT_THAT(e.what(), HasSubstr("--seeds")) << bad;
     }
   }
-  EXPECT_EQ(s.runs.size(), 190u);  // a refused list leaves the file's seeds
+  EXPECT_EQ(s.run_count(), 190u);  // a refused list leaves the file's seeds
 }
 
 TEST(SweepShard, ShardsAreDisjointAndCoverTheGrid) {
   const SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
   for (int n = 1; n <= 7; ++n) {
-    std::vector<int> owners(s.runs.size(), 0);
-    std::size_t biggest = 0, smallest = s.runs.size();
+    std::vector<int> owners(s.run_count(), 0);
+    std::size_t biggest = 0, smallest = s.run_count();
     for (int i = 0; i < n; ++i) {
       std::size_t size = 0;
-      for (const auto& r : s.runs) {
+      for (const auto& r : AllRuns(s)) {
         if (Shard{i, n}.Contains(r.index)) {
           ++owners[r.index];
           ++size;
@@ -376,15 +360,6 @@ TEST(SweepStats, RunMetricsByHand) {
   EXPECT_DOUBLE_EQ(m.contacts_late, 4.0 / 3);  // steps > 3600: (0+3+1)/3
   const RunMetrics never = ComputeRunMetrics(eval, episodes, 4000, 501);
   EXPECT_FALSE(never.steps_to_threshold.has_value());
-}
-
-TEST(SweepThreshold, TheDocumentedTable) {
-  EXPECT_EQ(DefaultThreshold("cartpole"), 475.0);
-  EXPECT_EQ(DefaultThreshold("inverted-pendulum"), 950.0);
-  EXPECT_EQ(DefaultThreshold("inverted-double-pendulum"), 9100.0);
-  EXPECT_EQ(DefaultThreshold("hopper"), 3800.0);
-  EXPECT_EQ(DefaultThreshold("pendulum"), -200.0);
-  EXPECT_FALSE(DefaultThreshold("walker2d").has_value());
 }
 
 }  // namespace

@@ -73,8 +73,9 @@ SPOTTER_API bool IsSettingKey(const std::string& key);
 /// The defaults of the numeric keys as text ("eval-every" -> "5000"), taken from RunConfig{}.
 SPOTTER_API std::map<std::string, std::string> DefaultScalars();
 
-/// Reads a train YAML file. Keys outside the train grammar are an error, except `sweep`, which
-/// is skipped when `allow_sweep` (a sweep file read as its base configuration).
+/// Reads a train YAML file. Keys outside the train grammar are an error; a `sweep` section is
+/// skipped (a sweep file trains its base configuration). With `allow_sweep` the file is read as
+/// a sweep file's base: `seed` and `out` are refused there (the sweep names them).
 /// @throws ParamError naming the file, the key and what is allowed.
 SPOTTER_API TrainSpec LoadTrainSpec(const std::filesystem::path& file, bool allow_sweep = false);
 /// The same from YAML text; `where` names it in messages ("config 'cp.yaml'").
@@ -86,9 +87,9 @@ SPOTTER_API std::string TrainSpecYaml(const TrainSpec& spec);
 /// and interventions, `intervention` takes a comma list, PREFIX.KEY goes to the settings.
 SPOTTER_API void ApplyToSpec(TrainSpec& spec, const std::string& key, const std::string& value);
 
-/// The configuration a spec describes; absent keys take RunConfig's defaults. `where` names the
-/// source in messages ("config 'cp.yaml'"). @throws ParamError for a missing env, agent or
-/// steps, a number that does not parse, a setting with an unknown prefix.
+/// The configuration a spec describes; absent keys take RunConfig's defaults. `where`, if not
+/// empty, names the source in messages ("config 'cp.yaml'"). @throws ParamError for a missing env,
+/// agent or steps, a number that does not parse, a setting with an unknown prefix.
 SPOTTER_API RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where);
 
 /// Normalized text of a scalar: integers as plain digits, other numbers as the shortest
