@@ -9,7 +9,7 @@ packages=(
   libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libyaml-cpp-dev
-  clang-format
+  clang-format clang-tidy
   gnuplot-nox openmpi-bin libopenmpi-dev
 )
 

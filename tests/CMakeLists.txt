@@ -52,6 +52,13 @@ gtest_discover_tests(cli_tests TEST_PREFIX "cli." DISCOVERY_MODE PRE_TEST)
 
 # Formatting is part of the tests.
 add_test(NAME style.clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+# No function of core/src or apps/spotter over 80 lines (clang-tidy, on this build's
+# compile_commands.json).
+add_test(NAME style.function-size
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-function-size.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(style.function-size PROPERTIES TIMEOUT 900)
+# enabled once apps/ is split (the lead enables it)
+set_tests_properties(style.function-size PROPERTIES DISABLED TRUE)
 
 add_executable(train_tests integration/train_test.cc)
 target_link_libraries(train_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
