@@ -61,6 +61,100 @@ bool ValidName(const char* name) {
   return true;
 }
 
+/// 1. The sections, read from the file without running any of its code.
+std::optional<LoadProblem> ReadSections(const fs::path& file) {
+  if (!HasElfMagic(file)) {
+    return LoadProblem{file, CannotLoad(file) + "not a shared library (no ELF header)"};
+  }
+  try {
+    boost::dll::library_info elf(file);
+    const auto sections = elf.sections();
+    if (std::find(sections.begin(), sections.end(), "spotter") == sections.end()) {
+      return LoadProblem{file, CannotLoad(file) +
+                                   "not a Spotter plugin: it has no 'spotter' section (was it "
+                                   "built with SPOTTER_PLUGIN?)"};
+    }
+    const auto symbols = elf.symbols("spotter");
+    for (const char* wanted : {"spotter_abi", "spotter_plugin_info"}) {
+      if (std::find(symbols.begin(), symbols.end(), wanted) == symbols.end()) {
+        return LoadProblem{file, CannotLoad(file) + "not a Spotter plugin: symbol '" + wanted +
+                                     "' is missing (was it built with SPOTTER_PLUGIN?)"};
+      }
+    }
+  } catch (const std::exception& e) {
+    return LoadProblem{file, CannotLoad(file) + "not a shared library (" + e.what() + ")"};
+  }
+  return std::nullopt;
+}
+
+/// 2. Loads the library, resolving every symbol now.
+std::optional<LoadProblem> LoadLibrary(const fs::path& file, boost::dll::shared_library& library) {
+  try {
+    library.load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    std::string reason = DlErrorText(e.what());
+    const std::string prefix = file.string() + ": ";
+    if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+    return LoadProblem{file, CannotLoad(file) + reason};
+  }
+  return std::nullopt;
+}
+
+/// 3. The ABI handshake: the plain-data stamp, before anything else of the library is used.
+std::optional<LoadProblem> CheckAbiStamp(const fs::path& file,
+                                         const boost::dll::shared_library& library) {
+  const AbiStamp* stamp = nullptr;
+  try {
+    stamp = &library.get_alias<const AbiStamp>("spotter_abi");
+  } catch (const std::exception& e) {
+    return LoadProblem{file, CannotLoad(file) + "symbol 'spotter_abi': " + DlErrorText(e.what())};
+  }
+  if (stamp->abi_version == kAbiVersion && stamp->info_size == sizeof(PluginInfo) &&
+      stamp->info_align == alignof(PluginInfo)) {
+    return std::nullopt;
+  }
+  std::ostringstream msg;
+  msg << CannotLoad(file) << "built for Spotter ABI " << stamp->abi_version << " (SDK "
+      << StampSdkVersion(*stamp) << ", PluginInfo " << stamp->info_size << " bytes, align "
+      << stamp->info_align << "); this host uses ABI " << kAbiVersion << " (SDK " << kSdkVersion
+      << ", PluginInfo " << sizeof(PluginInfo) << " bytes, align " << alignof(PluginInfo)
+      << "); rebuild the plugin against the installed SDK";
+  return LoadProblem{file, msg.str()};
+}
+
+bool InfoIsComplete(const PluginInfo* info) {
+  return info != nullptr && ValidKind(info->kind) && ValidName(info->name) &&
+         info->version != nullptr && info->schema != nullptr && info->create != nullptr &&
+         info->destroy != nullptr;
+}
+
+/// 4. The plugin's info and schema, copied into `entry`.
+std::optional<LoadProblem> ReadInfo(const fs::path& file, const boost::dll::shared_library& library,
+                                    PluginEntry& entry) {
+  try {
+    auto& info_fn = library.get_alias<const PluginInfo*()>("spotter_plugin_info");
+    const PluginInfo* info = info_fn();
+    if (!InfoIsComplete(info)) {
+      return LoadProblem{file, CannotLoad(file) +
+                                   "its plugin info is incomplete (kind, a lowercase name, "
+                                   "version, schema, create and destroy are required)"};
+    }
+    entry.info = info;
+    entry.kind = info->kind;
+    entry.name = info->name;
+    entry.version = info->version;
+    entry.summary = info->summary ? info->summary : "";
+    entry.sdk_version = info->sdk_version ? info->sdk_version : "";
+    entry.schema = info->schema();
+    (void)entry.schema.Defaults();  // a default outside its own range is a plugin bug
+  } catch (const std::exception& e) {
+    return LoadProblem{file, CannotLoad(file) + "its plugin info threw: " + e.what()};
+  } catch (...) {
+    return LoadProblem{file, CannotLoad(file) + "its plugin info threw an unknown exception"};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string Who(PluginKind kind, const std::string& name) {
@@ -127,84 +221,12 @@ std::optional<LoadProblem> Registry::TryAdd(const fs::path& given) {
   for (const auto& e : entries_) {
     if (e->file == file) return std::nullopt;  // the same file reached twice: already loaded
   }
-
-  // 1. Sections, read from the file without running it.
-  if (!HasElfMagic(file)) {
-    return LoadProblem{file, CannotLoad(file) + "not a shared library (no ELF header)"};
-  }
-  try {
-    boost::dll::library_info elf(file);
-    const auto sections = elf.sections();
-    if (std::find(sections.begin(), sections.end(), "spotter") == sections.end()) {
-      return LoadProblem{file, CannotLoad(file) +
-                                   "not a Spotter plugin: it has no 'spotter' section (was it "
-                                   "built with SPOTTER_PLUGIN?)"};
-    }
-    const auto symbols = elf.symbols("spotter");
-    for (const char* wanted : {"spotter_abi", "spotter_plugin_info"}) {
-      if (std::find(symbols.begin(), symbols.end(), wanted) == symbols.end()) {
-        return LoadProblem{file, CannotLoad(file) + "not a Spotter plugin: symbol '" + wanted +
-                                     "' is missing (was it built with SPOTTER_PLUGIN?)"};
-      }
-    }
-  } catch (const std::exception& e) {
-    return LoadProblem{file, CannotLoad(file) + "not a shared library (" + e.what() + ")"};
-  }
-
-  // 2. Load, resolving every symbol now.
   auto library = std::make_shared<boost::dll::shared_library>();
-  try {
-    library->load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
-  } catch (const std::exception& e) {
-    std::string reason = DlErrorText(e.what());
-    const std::string prefix = file.string() + ": ";
-    if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
-    return LoadProblem{file, CannotLoad(file) + reason};
-  }
-
-  // 3. The ABI stamp, before anything else of the library is used.
-  const AbiStamp* stamp = nullptr;
-  try {
-    stamp = &library->get_alias<const AbiStamp>("spotter_abi");
-  } catch (const std::exception& e) {
-    return LoadProblem{file, CannotLoad(file) + "symbol 'spotter_abi': " + DlErrorText(e.what())};
-  }
-  if (stamp->abi_version != kAbiVersion || stamp->info_size != sizeof(PluginInfo) ||
-      stamp->info_align != alignof(PluginInfo)) {
-    std::ostringstream msg;
-    msg << CannotLoad(file) << "built for Spotter ABI " << stamp->abi_version << " (SDK "
-        << StampSdkVersion(*stamp) << ", PluginInfo " << stamp->info_size << " bytes, align "
-        << stamp->info_align << "); this host uses ABI " << kAbiVersion << " (SDK " << kSdkVersion
-        << ", PluginInfo " << sizeof(PluginInfo) << " bytes, align " << alignof(PluginInfo)
-        << "); rebuild the plugin against the installed SDK";
-    return LoadProblem{file, msg.str()};
-  }
-
-  // 4. The plugin's info and schema.
   auto entry = std::make_unique<PluginEntry>();
-  try {
-    auto& info_fn = library->get_alias<const PluginInfo*()>("spotter_plugin_info");
-    const PluginInfo* info = info_fn();
-    if (info == nullptr || !ValidKind(info->kind) || !ValidName(info->name) ||
-        info->version == nullptr || info->schema == nullptr || info->create == nullptr ||
-        info->destroy == nullptr) {
-      return LoadProblem{file, CannotLoad(file) +
-                                   "its plugin info is incomplete (kind, a lowercase name, "
-                                   "version, schema, create and destroy are required)"};
-    }
-    entry->info = info;
-    entry->kind = info->kind;
-    entry->name = info->name;
-    entry->version = info->version;
-    entry->summary = info->summary ? info->summary : "";
-    entry->sdk_version = info->sdk_version ? info->sdk_version : "";
-    entry->schema = info->schema();
-    (void)entry->schema.Defaults();  // a default outside its own range is a plugin bug
-  } catch (const std::exception& e) {
-    return LoadProblem{file, CannotLoad(file) + "its plugin info threw: " + e.what()};
-  } catch (...) {
-    return LoadProblem{file, CannotLoad(file) + "its plugin info threw an unknown exception"};
-  }
+  if (auto problem = ReadSections(file)) return problem;
+  if (auto problem = LoadLibrary(file, *library)) return problem;
+  if (auto problem = CheckAbiStamp(file, *library)) return problem;
+  if (auto problem = ReadInfo(file, *library, *entry)) return problem;
   entry->file = file;
   entry->library = std::shared_ptr<const void>(library, library.get());
 
