@@ -92,6 +92,95 @@ nlohmann::json EnvFacts(const Registry& registry, const PluginEntry& entry) {
   return facts;
 }
 
+/// The plugins named `name`: of --kind when given, else of every kind.
+std::vector<const PluginEntry*> FindMatches(const Registry& registry, const std::string& name,
+                                            const std::string& kind_name) {
+  if (!kind_name.empty()) {
+    const auto kind = ParsePluginKind(kind_name);
+    if (!kind) {
+      throw UsageError("--kind '" + kind_name +
+                       "' is not a plugin kind; allowed: env, agent, boundary, intervention");
+    }
+    return {&registry.Find(*kind, name)};
+  }
+  auto matches = registry.FindAnyKind(name);
+  if (matches.empty()) {
+    std::string available;
+    for (const auto* e : registry.List()) available += (available.empty() ? "" : ", ") + e->name;
+    throw PluginError("no plugin named '" + name +
+                      "'; available: " + (available.empty() ? "(none)" : available));
+  }
+  return matches;
+}
+
+nlohmann::json ParametersJson(const ParamSchema& schema) {
+  nlohmann::json params = nlohmann::json::array();
+  for (const auto& s : schema.specs()) {
+    nlohmann::json p = {{"key", s.key},
+                        {"type", ParamTypeName(s.type)},
+                        {"default", FormatParamValue(s.default_value)},
+                        {"unit", s.unit},
+                        {"allowed", s.AllowedText()},
+                        {"doc", s.doc}};
+    if (s.min) p["min"] = *s.min;
+    if (s.max) p["max"] = *s.max;
+    if (!s.choices.empty()) p["choices"] = s.choices;
+    params.push_back(p);
+  }
+  return params;
+}
+
+void PrintJson(const Registry& registry, const std::vector<const PluginEntry*>& matches) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto* e : matches) {
+    nlohmann::json item = {{"name", e->name},
+                           {"kind", PluginKindName(e->kind)},
+                           {"version", e->version},
+                           {"summary", e->summary},
+                           {"file", e->file.string()},
+                           {"sdk_version", e->sdk_version},
+                           {"parameters", ParametersJson(e->schema)}};
+    if (e->kind == PluginKind::kEnv) item["env"] = EnvFacts(registry, *e);
+    out.push_back(item);
+  }
+  std::cout << (matches.size() == 1 ? out[0] : out).dump(2) << '\n';
+}
+
+void PrintEnvFacts(const nlohmann::json& facts) {
+  std::cout << "  observation  " << facts["observation_space"].get<std::string>() << '\n';
+  std::cout << "  action       " << facts["action_space"].get<std::string>() << '\n';
+  std::cout << "  episode      truncated at " << facts["max_episode_steps"].get<int>()
+            << " steps; solved at a mean return of "
+            << FormatDouble(facts["reward_threshold"].get<double>()) << '\n';
+  std::cout << "  signals     ";
+  for (const auto& s : facts["signals"]) {
+    std::cout << ' ' << s["name"].get<std::string>() << " (" << s["unit"].get<std::string>() << ")";
+  }
+  std::cout << '\n';
+  if (facts["generalized_state"].is_null()) {
+    std::cout << "  generalized state  none\n";
+    return;
+  }
+  std::cout << "  generalized state  qpos:";
+  for (const auto& n : facts["generalized_state"]["qpos"]) std::cout << ' ' << n.get<std::string>();
+  std::cout << "  qvel:";
+  for (const auto& n : facts["generalized_state"]["qvel"]) std::cout << ' ' << n.get<std::string>();
+  std::cout << '\n';
+}
+
+void PrintText(const Registry& registry, const std::vector<const PluginEntry*>& matches) {
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    const auto* e = matches[i];
+    if (i) std::cout << '\n';
+    std::cout << e->name << ' ' << e->version << "  (" << PluginKindName(e->kind) << ")  "
+              << e->summary << '\n';
+    std::cout << "  library  " << e->file.string() << "   SDK " << e->sdk_version << '\n';
+    if (e->kind == PluginKind::kEnv) PrintEnvFacts(EnvFacts(registry, *e));
+    std::cout << '\n';
+    PrintTable(Rows(e->schema));
+  }
+}
+
 }  // namespace
 
 int RunDescribe(const std::vector<std::string>& args) {
@@ -110,87 +199,13 @@ int RunDescribe(const std::vector<std::string>& args) {
     return 0;
   }
   auto registry = LoadRegistry(common, std::cerr);
-  std::vector<const PluginEntry*> matches;
-  if (!kind_name.empty()) {
-    const auto kind = ParsePluginKind(kind_name);
-    if (!kind) {
-      throw UsageError("--kind '" + kind_name +
-                       "' is not a plugin kind; allowed: env, agent, boundary, intervention");
-    }
-    matches.push_back(&registry->Find(*kind, name));
-  } else {
-    matches = registry->FindAnyKind(name);
-    if (matches.empty()) {
-      std::string available;
-      for (const auto* e : registry->List()) available += (available.empty() ? "" : ", ") + e->name;
-      throw PluginError("no plugin named '" + name +
-                        "'; available: " + (available.empty() ? "(none)" : available));
-    }
-  }
-
+  const auto matches = FindMatches(*registry, name, kind_name);
   if (vm.count("json")) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto* e : matches) {
-      nlohmann::json params = nlohmann::json::array();
-      for (const auto& s : e->schema.specs()) {
-        nlohmann::json p = {{"key", s.key},
-                            {"type", ParamTypeName(s.type)},
-                            {"default", FormatParamValue(s.default_value)},
-                            {"unit", s.unit},
-                            {"allowed", s.AllowedText()},
-                            {"doc", s.doc}};
-        if (s.min) p["min"] = *s.min;
-        if (s.max) p["max"] = *s.max;
-        if (!s.choices.empty()) p["choices"] = s.choices;
-        params.push_back(p);
-      }
-      nlohmann::json item = {{"name", e->name},          {"kind", PluginKindName(e->kind)},
-                             {"version", e->version},    {"summary", e->summary},
-                             {"file", e->file.string()}, {"sdk_version", e->sdk_version},
-                             {"parameters", params}};
-      if (e->kind == PluginKind::kEnv) item["env"] = EnvFacts(*registry, *e);
-      out.push_back(item);
-    }
-    std::cout << (matches.size() == 1 ? out[0] : out).dump(2) << '\n';
-    return 0;
-  }
-  if (vm.count("markdown")) {
+    PrintJson(*registry, matches);
+  } else if (vm.count("markdown")) {
     for (const auto* e : matches) PrintMarkdown(Rows(e->schema));
-    return 0;
-  }
-  for (std::size_t i = 0; i < matches.size(); ++i) {
-    const auto* e = matches[i];
-    if (i) std::cout << '\n';
-    std::cout << e->name << ' ' << e->version << "  (" << PluginKindName(e->kind) << ")  "
-              << e->summary << '\n';
-    std::cout << "  library  " << e->file.string() << "   SDK " << e->sdk_version << '\n';
-    if (e->kind == PluginKind::kEnv) {
-      const auto facts = EnvFacts(*registry, *e);
-      std::cout << "  observation  " << facts["observation_space"].get<std::string>() << '\n';
-      std::cout << "  action       " << facts["action_space"].get<std::string>() << '\n';
-      std::cout << "  episode      truncated at " << facts["max_episode_steps"].get<int>()
-                << " steps; solved at a mean return of "
-                << FormatDouble(facts["reward_threshold"].get<double>()) << '\n';
-      std::cout << "  signals     ";
-      for (const auto& s : facts["signals"]) {
-        std::cout << ' ' << s["name"].get<std::string>() << " (" << s["unit"].get<std::string>()
-                  << ")";
-      }
-      std::cout << '\n';
-      if (facts["generalized_state"].is_null()) {
-        std::cout << "  generalized state  none\n";
-      } else {
-        std::cout << "  generalized state  qpos:";
-        for (const auto& n : facts["generalized_state"]["qpos"])
-          std::cout << ' ' << n.get<std::string>();
-        std::cout << "  qvel:";
-        for (const auto& n : facts["generalized_state"]["qvel"])
-          std::cout << ' ' << n.get<std::string>();
-        std::cout << '\n';
-      }
-    }
-    std::cout << '\n';
-    PrintTable(Rows(e->schema));
+  } else {
+    PrintText(*registry, matches);
   }
   return 0;
 }
