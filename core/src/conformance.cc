@@ -1,16 +1,18 @@
 // The conformance checks (see conformance.h). Each check builds what it needs from the registry
-// with default parameters, so it sees the plugin as a user would.
+// with the settings it is given over the defaults (none: the plugin as a user first meets it).
 #include "spotter/conformance.h"
 
 #include <unistd.h>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "spotter/format.h"
 #include "spotter/guard.h"
 #include "spotter/rng.h"
+#include "spotter/run_episode.h"
 
 namespace spotter::conformance {
 namespace {
@@ -26,6 +28,19 @@ bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
 PluginPtr<Env> MakeEnv(const PluginEntry& entry, const Settings& settings = {}) {
   return Registry::CreateFrom<PluginKind::kEnv>(
       entry, entry.schema.Resolve(Who(entry.kind, entry.name), settings));
+}
+
+/// `settings`, then `more` (a later key wins).
+Settings With(Settings settings, const Settings& more) {
+  settings.insert(settings.end(), more.begin(), more.end());
+  return settings;
+}
+
+/// An actor drawing uniform actions from `env`'s action space with `rng`.
+Actor RandomActor(const Env& env, Rng& rng) {
+  return [&env, &rng](const Eigen::VectorXd&, Eigen::VectorXd& action) {
+    SampleInto(env.action_space(), rng, action);
+  };
 }
 
 /// A trajectory: observations, rewards and flags of `steps` steps from Reset(seed), with actions
@@ -62,8 +77,9 @@ Trace Run(Env& env, std::uint64_t seed, std::uint64_t action_seed, int steps) {
 
 // ---- every plugin ------------------------------------------------------------------------------
 
-void DefaultsConstruct(const Registry& registry, const PluginEntry& entry) {
-  const ParamValues values = registry.Resolve(entry, {});
+void DefaultsConstruct(const Registry& registry, const PluginEntry& entry,
+                       const Settings& settings) {
+  const ParamValues values = registry.Resolve(entry, settings);
   switch (entry.kind) {
     case PluginKind::kEnv:
       Registry::CreateFrom<PluginKind::kEnv>(entry, values);
@@ -80,7 +96,7 @@ void DefaultsConstruct(const Registry& registry, const PluginEntry& entry) {
   }
 }
 
-void SchemaIsDocumented(const Registry&, const PluginEntry& entry) {
+void SchemaIsDocumented(const Registry&, const PluginEntry& entry, const Settings&) {
   Expect(!entry.version.empty(), "the plugin has no version");
   Expect(!entry.summary.empty(), "the plugin has no summary line");
   std::set<std::string> seen;
@@ -98,9 +114,10 @@ void SchemaIsDocumented(const Registry&, const PluginEntry& entry) {
   }
 }
 
-void UnknownKeyIsRejected(const Registry& registry, const PluginEntry& entry) {
+void UnknownKeyIsRejected(const Registry& registry, const PluginEntry& entry,
+                          const Settings& settings) {
   try {
-    registry.Resolve(entry, {{"no_such_parameter_xyz", "1"}});
+    registry.Resolve(entry, With(settings, {{"no_such_parameter_xyz", "1"}}));
   } catch (const ParamError& e) {
     const std::string msg = e.what();
     Expect(msg.find(Who(entry.kind, entry.name)) != std::string::npos &&
@@ -111,7 +128,8 @@ void UnknownKeyIsRejected(const Registry& registry, const PluginEntry& entry) {
   throw Failed("an unknown parameter was accepted");
 }
 
-void OutOfRangeIsRejected(const Registry& registry, const PluginEntry& entry) {
+void OutOfRangeIsRejected(const Registry& registry, const PluginEntry& entry,
+                          const Settings& settings) {
   int tried = 0;
   for (const auto& s : entry.schema.specs()) {
     if (s.type != ParamType::kInt && s.type != ParamType::kDouble) continue;
@@ -123,7 +141,7 @@ void OutOfRangeIsRejected(const Registry& registry, const PluginEntry& entry) {
                                    : FormatDouble(outside);
       ++tried;
       try {
-        registry.Resolve(entry, {{s.key, text}});
+        registry.Resolve(entry, With(settings, {{s.key, text}}));
         throw Failed("'" + s.key + "' = " + text + " was accepted outside " + s.AllowedText());
       } catch (const ParamError& e) {
         Expect(std::string(e.what()).find("'" + s.key + "'") != std::string::npos,
@@ -134,32 +152,36 @@ void OutOfRangeIsRejected(const Registry& registry, const PluginEntry& entry) {
   if (tried == 0) throw Skipped("no parameter declares a range");
 }
 
-void ValuesRoundTripAsText(const Registry& registry, const PluginEntry& entry) {
+void ValuesRoundTripAsText(const Registry& registry, const PluginEntry& entry,
+                           const Settings& settings) {
   // What a run folder records (the text of every resolved value) must resolve to the same values.
-  const ParamValues defaults = registry.Resolve(entry, {});
+  const ParamValues resolved = registry.Resolve(entry, settings);
   Settings written;
-  for (const auto& [key, value] : defaults.items())
+  for (const auto& [key, value] : resolved.items())
     written.emplace_back(key, FormatParamValue(value));
   const ParamValues read = registry.Resolve(entry, written);
-  Expect(read == defaults, "resolving the written defaults gave other values");
+  Expect(read == resolved, std::string("resolving the written ") +
+                               (settings.empty() ? "defaults" : "values") + " gave other values");
 }
 
-void CreateDestroyLoop(const Registry& registry, const PluginEntry& entry) {
-  for (int i = 0; i < 10; ++i) DefaultsConstruct(registry, entry);
+void CreateDestroyLoop(const Registry& registry, const PluginEntry& entry,
+                       const Settings& settings) {
+  for (int i = 0; i < 10; ++i) DefaultsConstruct(registry, entry, settings);
 }
 
 // ---- envs --------------------------------------------------------------------------------------
 
-void EnvSpacesAreWellFormed(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry);
+void EnvSpacesAreWellFormed(const Registry&, const PluginEntry& entry, const Settings& settings) {
+  auto env = MakeEnv(entry, settings);
   Expect(FlatSize(env->observation_space()) > 0, "empty observation space");
   Expect(FlatSize(env->action_space()) > 0, "empty action space");
   Expect(env->max_episode_steps() > 0, "max_episode_steps() must be positive");
   Expect(std::isfinite(env->reward_threshold()), "reward_threshold() is not finite");
 }
 
-void EnvResetObservationIsInSpace(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry);
+void EnvResetObservationIsInSpace(const Registry&, const PluginEntry& entry,
+                                  const Settings& settings) {
+  auto env = MakeEnv(entry, settings);
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     Eigen::VectorXd obs;
     env->Reset(seed, obs);
@@ -169,15 +191,17 @@ void EnvResetObservationIsInSpace(const Registry&, const PluginEntry& entry) {
   }
 }
 
-void EnvSameSeedSameTrajectory(const Registry&, const PluginEntry& entry) {
-  auto a = MakeEnv(entry), b = MakeEnv(entry);
+void EnvSameSeedSameTrajectory(const Registry&, const PluginEntry& entry,
+                               const Settings& settings) {
+  auto a = MakeEnv(entry, settings), b = MakeEnv(entry, settings);
   const Trace first = Run(*a, 42, 7, 300);
   Expect(first == Run(*b, 42, 7, 300), "two instances with the same seed and actions differ");
   Expect(first == Run(*a, 42, 7, 300), "the same instance reset with the same seed differs");
 }
 
-void EnvDifferentSeedsDifferentResets(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry);
+void EnvDifferentSeedsDifferentResets(const Registry&, const PluginEntry& entry,
+                                      const Settings& settings) {
+  auto env = MakeEnv(entry, settings);
   Eigen::VectorXd a, b, c;
   env->Reset(1, a);
   env->Reset(2, b);
@@ -188,8 +212,8 @@ void EnvDifferentSeedsDifferentResets(const Registry&, const PluginEntry& entry)
   Expect(a != c, "reset() without a seed after reset(1) repeated the seeded observation");
 }
 
-void EnvObservationsAreCopies(const Registry&, const PluginEntry& entry) {
-  auto a = MakeEnv(entry), b = MakeEnv(entry);
+void EnvObservationsAreCopies(const Registry&, const PluginEntry& entry, const Settings& settings) {
+  auto a = MakeEnv(entry, settings), b = MakeEnv(entry, settings);
   Eigen::VectorXd obs_a, obs_b, action;
   a->Reset(3, obs_a);
   b->Reset(3, obs_b);
@@ -205,8 +229,9 @@ void EnvObservationsAreCopies(const Registry&, const PluginEntry& entry) {
   Expect(observed == ra.observation, "Observe() differs from the observation Step() returned");
 }
 
-void EnvRandomStepsStayFiniteAndInSpace(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry);
+void EnvRandomStepsStayFiniteAndInSpace(const Registry&, const PluginEntry& entry,
+                                        const Settings& settings) {
+  auto env = MakeEnv(entry, settings);
   Rng rng(5);
   Eigen::VectorXd obs, action;
   StepResult result;
@@ -225,46 +250,53 @@ void EnvRandomStepsStayFiniteAndInSpace(const Registry&, const PluginEntry& entr
   }
 }
 
-void EnvTruncatesExactlyAtTheLimit(const Registry&, const PluginEntry& entry) {
+bool HasLimitKey(const PluginEntry& entry) {
+  return entry.schema.Find("max_episode_steps") != nullptr;
+}
+
+/// The env of `entry` with `settings`, and its episode limit set to `limit` when its schema has
+/// the key max_episode_steps.
+PluginPtr<Env> MakeEnvWithLimit(const PluginEntry& entry, const Settings& settings, int limit) {
+  if (!HasLimitKey(entry)) return MakeEnv(entry, settings);
+  return MakeEnv(entry, With(settings, {{"max_episode_steps", std::to_string(limit)}}));
+}
+
+void EnvTruncatesExactlyAtTheLimit(const Registry&, const PluginEntry& entry,
+                                   const Settings& settings) {
   // With a small limit, when the schema has one, random episodes reach it.
-  const bool has_key = entry.schema.Find("max_episode_steps") != nullptr;
-  auto env = has_key ? MakeEnv(entry, {{"max_episode_steps", "5"}}) : MakeEnv(entry);
+  auto env = MakeEnvWithLimit(entry, settings, 5);
   const int limit = env->max_episode_steps();
-  if (has_key)
+  if (HasLimitKey(entry))
     Expect(limit == 5, "max_episode_steps=5 gave max_episode_steps() = " + std::to_string(limit));
   Rng rng(9);
-  Eigen::VectorXd obs, action;
-  StepResult result;
+  const auto check_step = [limit](const EpisodeStep& s) {
+    const std::int64_t t = s.t + 1;
+    Expect(s.result.truncated == (t == limit),
+           "step " + std::to_string(t) + " of an episode limited to " + std::to_string(limit) +
+               " has truncated = " + (s.result.truncated ? "true" : "false"));
+    if (s.result.terminated || s.result.truncated) return;
+    Expect(t < limit, "the episode ran past its limit");
+  };
   int truncations = 0;
   for (int episode = 0; episode < 20; ++episode) {
-    env->Reset(episode == 0 ? std::optional<std::uint64_t>(9) : std::nullopt, obs);
-    for (int t = 1;; ++t) {
-      SampleInto(env->action_space(), rng, action);
-      env->Step(action, result);
-      Expect(result.truncated == (t == limit),
-             "step " + std::to_string(t) + " of an episode limited to " + std::to_string(limit) +
-                 " has truncated = " + (result.truncated ? "true" : "false"));
-      if (result.terminated || result.truncated) break;
-      Expect(t < limit, "the episode ran past its limit");
-    }
-    truncations += result.truncated ? 1 : 0;
+    const auto seed = episode == 0 ? std::optional<std::uint64_t>(9) : std::nullopt;
+    truncations += RunEpisode(*env, nullptr, seed, RandomActor(*env, rng), check_step).truncated;
   }
   if (truncations == 0)
     throw Skipped("no random episode reached the limit of " + std::to_string(limit));
 }
 
-void EnvStepAfterEndThrows(const Registry&, const PluginEntry& entry) {
-  const bool has_key = entry.schema.Find("max_episode_steps") != nullptr;
-  auto env = has_key ? MakeEnv(entry, {{"max_episode_steps", "3"}}) : MakeEnv(entry);
+void EnvStepAfterEndThrows(const Registry&, const PluginEntry& entry, const Settings& settings) {
+  auto env = MakeEnvWithLimit(entry, settings, 3);
   Rng rng(2);
-  Eigen::VectorXd obs, action;
+  Eigen::VectorXd action;
+  const auto keep_action = [&action](const EpisodeStep& s) { action = s.action; };
+  const int limit = env->max_episode_steps();
+  const EpisodeTotals totals =
+      limit > 0 ? RunEpisode(*env, nullptr, 2, RandomActor(*env, rng), keep_action, limit)
+                : EpisodeTotals{};
+  Expect(totals.ended(), "the episode did not end");
   StepResult result;
-  env->Reset(2, obs);
-  for (int t = 0; t < env->max_episode_steps() && !(result.terminated || result.truncated); ++t) {
-    SampleInto(env->action_space(), rng, action);
-    env->Step(action, result);
-  }
-  Expect(result.terminated || result.truncated, "the episode did not end");
   try {
     env->Step(action, result);
   } catch (const ContractError&) {
@@ -273,8 +305,8 @@ void EnvStepAfterEndThrows(const Registry&, const PluginEntry& entry) {
   throw Failed("Step() after the end of an episode did not throw ContractError");
 }
 
-void EnvSignalsAreUsable(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry);
+void EnvSignalsAreUsable(const Registry&, const PluginEntry& entry, const Settings& settings) {
+  auto env = MakeEnv(entry, settings);
   Eigen::VectorXd obs, action;
   env->Reset(4, obs);
   const auto& signals = env->signals();
@@ -308,8 +340,9 @@ void EnvSignalsAreUsable(const Registry&, const PluginEntry& entry) {
   }
 }
 
-void EnvSignalCoordinatesMoveTheirSignal(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry);
+void EnvSignalCoordinatesMoveTheirSignal(const Registry&, const PluginEntry& entry,
+                                         const Settings& settings) {
+  auto env = MakeEnv(entry, settings);
   GeneralizedState* gs = env->generalized_state();
   if (gs == nullptr) throw Skipped("the env has no generalized state");
   Eigen::VectorXd obs, qpos, qvel;
@@ -334,8 +367,9 @@ void EnvSignalCoordinatesMoveTheirSignal(const Registry&, const PluginEntry& ent
   if (tried == 0) throw Skipped("no signal names a generalized coordinate");
 }
 
-void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry) {
-  auto env = MakeEnv(entry), twin = MakeEnv(entry);
+void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry,
+                                   const Settings& settings) {
+  auto env = MakeEnv(entry, settings), twin = MakeEnv(entry, settings);
   GeneralizedState* gs = env->generalized_state();
   if (gs == nullptr) throw Skipped("the env has no generalized state");
   Expect(twin->generalized_state() != nullptr, "one instance has a generalized state, one not");
@@ -373,8 +407,29 @@ void EnvGeneralizedStateRoundTrips(const Registry&, const PluginEntry& entry) {
   throw Failed("SetState() with a wrong-sized qpos did not throw");
 }
 
-void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry) {
-  auto a = MakeEnv(entry), b = MakeEnv(entry);
+/// Steps `a` and `b` with the same `steps` random actions, across episode ends and unseeded
+/// resets, expecting the same results bit for bit.
+void ExpectLockstep(Env& a, Env& b, Rng& rng, int steps) {
+  Eigen::VectorXd obs, obs_b, action;
+  StepResult result, rb;
+  for (int t = 0; t < steps; ++t) {
+    SampleInto(a.action_space(), rng, action);
+    a.Step(action, result);
+    b.Step(action, rb);
+    Expect(result.observation == rb.observation && result.reward == rb.reward &&
+               result.terminated == rb.terminated && result.truncated == rb.truncated,
+           "the restored env diverged at step " + std::to_string(t) + " after the load");
+    if (result.terminated || result.truncated) {
+      a.Reset(std::nullopt, obs);
+      b.Reset(std::nullopt, obs_b);
+      Expect(obs == obs_b, "the restored env reset differently (random stream not restored)");
+    }
+  }
+}
+
+void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry,
+                                       const Settings& settings) {
+  auto a = MakeEnv(entry, settings), b = MakeEnv(entry, settings);
   Rng rng(10);
   Eigen::VectorXd obs, obs_b, action;
   StepResult result;
@@ -396,21 +451,7 @@ void EnvSavedStateContinuesIdentically(const Registry&, const PluginEntry& entry
   b->Observe(obs_b);
   Expect(obs == obs_b, "after LoadState() the observation differs: " + FormatVector(obs) + " vs " +
                            FormatVector(obs_b));
-  // Both continue bit for bit, through episode ends and unseeded resets.
-  StepResult rb;
-  for (int t = 0; t < 400; ++t) {
-    SampleInto(a->action_space(), rng, action);
-    a->Step(action, result);
-    b->Step(action, rb);
-    Expect(result.observation == rb.observation && result.reward == rb.reward &&
-               result.terminated == rb.terminated && result.truncated == rb.truncated,
-           "the restored env diverged at step " + std::to_string(t) + " after the load");
-    if (result.terminated || result.truncated) {
-      a->Reset(std::nullopt, obs);
-      b->Reset(std::nullopt, obs_b);
-      Expect(obs == obs_b, "the restored env reset differently (random stream not restored)");
-    }
-  }
+  ExpectLockstep(*a, *b, rng, 400);
   // The raw states too: float observations can hide a last-bit difference that is growing.
   std::string sa, sb;
   a->SaveState(sa);
@@ -442,9 +483,10 @@ std::vector<AgentCase> AgentCases() {
        Box(Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), Dtype::kFloat32)}};
 }
 
-PluginPtr<Agent> MakeAgent(const PluginEntry& entry, const AgentCase& c, std::uint64_t seed) {
+PluginPtr<Agent> MakeAgent(const PluginEntry& entry, const Settings& settings, const AgentCase& c,
+                           std::uint64_t seed) {
   auto agent = Registry::CreateFrom<PluginKind::kAgent>(
-      entry, entry.schema.Resolve(Who(entry.kind, entry.name), {}));
+      entry, entry.schema.Resolve(Who(entry.kind, entry.name), settings));
   agent->Initialize({c.observation_space, c.action_space, seed, 100000, 1});
   return agent;
 }
@@ -455,9 +497,9 @@ Eigen::MatrixXd RandomObservations(const AgentCase& c, int envs, Rng& rng) {
   return obs;
 }
 
-void AgentActionsAreInSpace(const Registry&, const PluginEntry& entry) {
+void AgentActionsAreInSpace(const Registry&, const PluginEntry& entry, const Settings& settings) {
   for (const auto& c : AgentCases()) {
-    auto agent = MakeAgent(entry, c, 1);
+    auto agent = MakeAgent(entry, settings, c, 1);
     Expect(agent->num_envs() >= 1, "num_envs() must be at least 1");
     Rng rng(1);
     Eigen::MatrixXd actions;
@@ -488,25 +530,25 @@ Eigen::MatrixXd ActionsFor(Agent& agent, const AgentCase& c, std::uint64_t obs_s
   return Eigen::Map<Eigen::MatrixXd>(flat.data(), 1, static_cast<Eigen::Index>(flat.size()));
 }
 
-void AgentSameSeedSameActions(const Registry&, const PluginEntry& entry) {
+void AgentSameSeedSameActions(const Registry&, const PluginEntry& entry, const Settings& settings) {
   for (const auto& c : AgentCases()) {
-    auto a = MakeAgent(entry, c, 3), b = MakeAgent(entry, c, 3);
+    auto a = MakeAgent(entry, settings, c, 3), b = MakeAgent(entry, settings, c, 3);
     Expect(ActionsFor(*a, c, 4, 30) == ActionsFor(*b, c, 4, 30),
            std::string(c.label) + ": the same seed gave different actions");
   }
 }
 
-void AgentSaveLoadRoundTrips(const Registry&, const PluginEntry& entry) {
+void AgentSaveLoadRoundTrips(const Registry&, const PluginEntry& entry, const Settings& settings) {
   const fs::path dir = fs::temp_directory_path() /
                        ("spotter-conformance-" + entry.name + "-" + std::to_string(::getpid()));
   for (const auto& c : AgentCases()) {
     fs::remove_all(dir);
     fs::create_directories(dir);
-    auto a = MakeAgent(entry, c, 5);
+    auto a = MakeAgent(entry, settings, c, 5);
     ActionsFor(*a, c, 6, 5);
     a->Save(dir);
     const auto expected = ActionsFor(*a, c, 7, 20);
-    auto b = MakeAgent(entry, c, 1234);
+    auto b = MakeAgent(entry, settings, c, 1234);
     b->Load(dir);
     const bool same = ActionsFor(*b, c, 7, 20) == expected;
     fs::remove_all(dir);
@@ -514,9 +556,10 @@ void AgentSaveLoadRoundTrips(const Registry&, const PluginEntry& entry) {
   }
 }
 
-void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry) {
+void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry,
+                                   const Settings& settings) {
   for (const auto& c : AgentCases()) {
-    auto agent = MakeAgent(entry, c, 9);
+    auto agent = MakeAgent(entry, settings, c, 9);
     const int envs = agent->num_envs();
     Rng rng(9);
     Eigen::MatrixXd obs = RandomObservations(c, envs, rng), actions;
@@ -556,22 +599,39 @@ struct PairRig {
   Contact contact;
 };
 
+/// Moving the state one way found no contact. The checks that try both ways word the skip for
+/// both (kNoContactEitherWay) when neither finds one.
+class NoContact : public Skipped {
+ public:
+  using Skipped::Skipped;
+};
+
+const char* const kNoContactEitherWay =
+    "cannot force a contact: moving each generalized coordinate and velocity in turn up to 10 "
+    "units up or down never reached the boundary";
+
 Settings BoundarySettings(const Pairing& p) {
-  if (p.boundary->schema.Find("signal") != nullptr) return {{"signal", p.signal}};
-  return {};
+  if (p.boundary->schema.Find("signal") != nullptr) {
+    return With(p.boundary_settings, {{"signal", p.signal}});
+  }
+  return p.boundary_settings;
 }
 
-/// Builds the pairing (skipping when it cannot bind) and moves the watched signal's
-/// coordinate outward from a reset state until the boundary reports a contact.
-PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
+PluginPtr<Intervention> MakeIntervention(const Pairing& p) {
+  return Registry::CreateFrom<PluginKind::kIntervention>(
+      *p.intervention,
+      p.intervention->schema.Resolve(Who(p.intervention->kind, p.intervention->name),
+                                     p.intervention_settings));
+}
+
+/// Builds the pairing and binds it; skips when it does not bind.
+PairRig BuildRig(const Pairing& p) {
   PairRig rig;
   rig.env = MakeEnv(*p.env);
   rig.boundary = Registry::CreateFrom<PluginKind::kBoundary>(
       *p.boundary,
       p.boundary->schema.Resolve(Who(p.boundary->kind, p.boundary->name), BoundarySettings(p)));
-  rig.intervention = Registry::CreateFrom<PluginKind::kIntervention>(
-      *p.intervention,
-      p.intervention->schema.Resolve(Who(p.intervention->kind, p.intervention->name), {}));
+  rig.intervention = MakeIntervention(p);
   const std::string env_who = Who(PluginKind::kEnv, p.env->name);
   const std::string boundary_who = Who(PluginKind::kBoundary, p.boundary->name);
   try {
@@ -580,28 +640,33 @@ PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
   } catch (const CompatibilityError& e) {
     throw Skipped(std::string("the pairing does not bind: ") + e.what());
   }
-  Eigen::VectorXd obs;
-  rig.env->Reset(seed, obs);
-  if (auto c = rig.boundary->Check(*rig.env)) {
-    rig.contact = *c;
-    return rig;
+  return rig;
+}
+
+/// The generalized entries to move, in order: the signal's own coordinate first, then every
+/// velocity, then the other positions. Each is (is velocity, index).
+std::vector<std::pair<bool, Eigen::Index>> ContactCandidates(int coord, Eigen::Index positions,
+                                                             Eigen::Index velocities) {
+  std::vector<std::pair<bool, Eigen::Index>> candidates;
+  if (coord >= 0) candidates.push_back({false, coord});
+  for (Eigen::Index i = 0; i < velocities; ++i) candidates.push_back({true, i});
+  for (Eigen::Index i = 0; i < positions; ++i) {
+    if (i != coord) candidates.push_back({false, i});
   }
-  // Move one generalized entry at a time outward: the signal's own coordinate first, then
-  // every velocity and position, until the boundary reports a contact.
+  return candidates;
+}
+
+/// Moves one generalized entry at a time outward (`side` +1: up, -1: down), each up to 10 units
+/// and back, until the boundary reports a contact; true with `rig.contact` set if it did.
+bool ForceContact(PairRig& rig, int side) {
   GeneralizedState* gs = rig.env->generalized_state();
   if (gs == nullptr) {
     throw Skipped("cannot force a contact: the env has no generalized state to move");
   }
   Eigen::VectorXd qpos, qvel;
   gs->GetState(qpos, qvel);
-  std::vector<std::pair<bool, Eigen::Index>> candidates;  // (is velocity, index)
   const int coord = rig.env->signals()[rig.boundary->signal()].coordinate;
-  if (coord >= 0) candidates.push_back({false, coord});
-  for (Eigen::Index i = 0; i < qvel.size(); ++i) candidates.push_back({true, i});
-  for (Eigen::Index i = 0; i < qpos.size(); ++i) {
-    if (i != coord) candidates.push_back({false, i});
-  }
-  for (const auto& [velocity, index] : candidates) {
+  for (const auto& [velocity, index] : ContactCandidates(coord, qpos.size(), qvel.size())) {
     Eigen::VectorXd p = qpos, v = qvel;
     double& entry = velocity ? v[index] : p[index];
     const double start = entry;
@@ -610,13 +675,29 @@ PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
       gs->SetState(p, v);
       if (auto c = rig.boundary->Check(*rig.env)) {
         rig.contact = *c;
-        return rig;
+        return true;
       }
     }
     gs->SetState(qpos, qvel);
   }
-  throw Skipped("no contact within 10 units of any generalized coordinate or velocity, moved " +
-                std::string(side > 0 ? "up" : "down"));
+  return false;
+}
+
+/// Builds the pairing (skipping when it cannot bind) and, from a reset state, moves the state
+/// `side`ward until the boundary reports a contact (NoContact when it never does).
+PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
+  PairRig rig = BuildRig(p);
+  Eigen::VectorXd obs;
+  rig.env->Reset(seed, obs);
+  if (auto c = rig.boundary->Check(*rig.env)) {
+    rig.contact = *c;
+    return rig;
+  }
+  if (!ForceContact(rig, side)) {
+    throw NoContact("no contact within 10 units of any generalized coordinate or velocity, moved " +
+                    std::string(side > 0 ? "up" : "down"));
+  }
+  return rig;
 }
 
 /// A rig with a contact on either side: moving up first, then down (a one-sided band, such as a
@@ -624,26 +705,35 @@ PairRig Rig(const Pairing& p, std::uint64_t seed, int side) {
 PairRig RigAnySide(const Pairing& p, std::uint64_t seed) {
   try {
     return Rig(p, seed, +1);
-  } catch (const Skipped&) {
-    try {
-      return Rig(p, seed, -1);
-    } catch (const Skipped& e) {
-      throw Skipped(std::string(e.what()) + ", and up");
-    }
+  } catch (const NoContact&) {
+  }
+  try {
+    return Rig(p, seed, -1);
+  } catch (const NoContact&) {
+    throw Skipped(kNoContactEitherWay);
   }
 }
 
-void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
+/// Runs `body` on a rig with a contact reached moving up, then on one reached moving down. A side
+/// without a contact is left out (one-sided boundaries); skips when neither side has one.
+template <class Body>
+void OnEachSide(const Pairing& p, std::uint64_t seed, Body&& body) {
   int contacts = 0;
   for (int side : {+1, -1}) {
     PairRig rig;
     try {
-      rig = Rig(p, 20, side);
-    } catch (const Skipped& e) {
-      // One-sided boundaries: a contact on one side is enough.
-      if (side == +1 || contacts > 0) continue;
-      throw Skipped(std::string(e.what()) + ", and up");
+      rig = Rig(p, seed, side);
+    } catch (const NoContact&) {
+      continue;
     }
+    ++contacts;
+    body(rig);
+  }
+  if (contacts == 0) throw Skipped(kNoContactEitherWay);
+}
+
+void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
+  OnEachSide(p, 20, [](PairRig& rig) {
     Expect(rig.contact.penalty <= 0,
            "penalty " + FormatDouble(rig.contact.penalty) + " is positive");
     Expect(rig.contact.direction == 1 || rig.contact.direction == -1,
@@ -660,8 +750,7 @@ void PairContactIsCountedWithItsPenalty(const Registry&, const Pairing& p) {
                                                    ", the boundary said " +
                                                    FormatDouble(rig.contact.penalty));
     Expect(rec.proposed == action, "the record lost the proposed action");
-    ++contacts;
-  }
+  });
 }
 
 void PairPenaltyNeverReachesTheTaskReward(const Registry&, const Pairing& p) {
@@ -672,9 +761,7 @@ void PairPenaltyNeverReachesTheTaskReward(const Registry&, const Pairing& p) {
   if (!rig.env->SaveState(saved)) throw Skipped("the env cannot save its state for the replay");
   auto twin = MakeEnv(*p.env);
   twin->LoadState(saved);
-  auto twin_intervention = Registry::CreateFrom<PluginKind::kIntervention>(
-      *p.intervention,
-      p.intervention->schema.Resolve(Who(p.intervention->kind, p.intervention->name), {}));
+  auto twin_intervention = MakeIntervention(p);
   Eigen::VectorXd action;
   Rng rng(2);
   SampleInto(rig.env->action_space(), rng, action);
@@ -692,16 +779,7 @@ void PairPenaltyNeverReachesTheTaskReward(const Registry&, const Pairing& p) {
 }
 
 void PairExecutedActionIsInSpace(const Registry&, const Pairing& p) {
-  int contacts = 0;
-  for (int side : {+1, -1}) {
-    PairRig rig;
-    try {
-      rig = Rig(p, 22, side);
-    } catch (const Skipped& e) {
-      if (side == +1 || contacts > 0) continue;
-      throw Skipped(std::string(e.what()) + ", and up");
-    }
-    ++contacts;
+  OnEachSide(p, 22, [](PairRig& rig) {
     Rng rng(3);
     for (int t = 0; t < 5; ++t) {
       Eigen::VectorXd action;
@@ -712,13 +790,55 @@ void PairExecutedActionIsInSpace(const Registry&, const Pairing& p) {
              "executed action " + FormatVector(executed) + " is not in " +
                  Describe(rig.env->action_space()));
     }
+  });
+}
+
+void ExpectStopsMotion(PairRig& rig) {
+  Expect(rig.env->generalized_state() != nullptr, "kStopsMotion on an env without state");
+  Eigen::VectorXd qpos, qvel;
+  rig.env->generalized_state()->GetState(qpos, qvel);
+  Expect(qvel.size() == 0 || qvel.cwiseAbs().maxCoeff() == 0.0,
+         "generalized velocities read back as " + FormatVector(qvel) + ", not zero");
+}
+
+void ExpectSetsAction(PairRig& rig, const Eigen::VectorXd& executed) {
+  Eigen::VectorXd restoring;
+  rig.env->RestoringAction(rig.contact.signal, rig.contact.direction, restoring);
+  if (std::holds_alternative<Discrete>(rig.env->action_space())) {
+    Expect(executed == restoring, "the executed action " + FormatVector(executed) +
+                                      " is not the env's restoring action " +
+                                      FormatVector(restoring));
+  }
+}
+
+/// With an intervention that changes nothing, the whole guarded trajectory (across episodes) is
+/// the unguarded one.
+void ExpectTrajectoryUnchanged(PairRig& rig, const Pairing& p) {
+  auto plain = MakeEnv(*p.env);
+  Guard none(*plain, Who(PluginKind::kEnv, p.env->name), nullptr, "", {});
+  Eigen::VectorXd obs_a, obs_b, action;
+  rig.env->Reset(24, obs_a);
+  plain->Reset(24, obs_b);
+  Rng actions(5);
+  StepResult ra, rb;
+  for (int t = 0; t < 400; ++t) {
+    SampleInto(rig.env->action_space(), actions, action);
+    rig.guard->Step(action, ra);
+    none.Step(action, rb);
+    Expect(ra.observation == rb.observation && ra.reward == rb.reward &&
+               ra.terminated == rb.terminated && ra.truncated == rb.truncated,
+           "the trajectory differs from the unguarded one at step " + std::to_string(t));
+    if (ra.terminated || ra.truncated) {
+      rig.env->Reset(std::nullopt, obs_a);
+      plain->Reset(std::nullopt, obs_b);
+    }
   }
 }
 
 void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
   PairRig rig = RigAnySide(p, 23);
   const unsigned effects = rig.intervention->effects();
-  Eigen::VectorXd action, qpos, qvel;
+  Eigen::VectorXd action;
   Rng rng(4);
   SampleInto(rig.env->action_space(), rng, action);
   Eigen::VectorXd executed = action;
@@ -728,46 +848,91 @@ void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
     Expect(!again, "after the intervention the signal is still on the boundary (" +
                        FormatDouble(again ? again->value : 0) + ")");
   }
-  if (effects & kStopsMotion) {
-    Expect(rig.env->generalized_state() != nullptr, "kStopsMotion on an env without state");
-    rig.env->generalized_state()->GetState(qpos, qvel);
-    Expect(qvel.size() == 0 || qvel.cwiseAbs().maxCoeff() == 0.0,
-           "generalized velocities read back as " + FormatVector(qvel) + ", not zero");
-  }
-  if (effects & kSetsAction) {
-    Eigen::VectorXd restoring;
-    rig.env->RestoringAction(rig.contact.signal, rig.contact.direction, restoring);
-    if (std::holds_alternative<Discrete>(rig.env->action_space())) {
-      Expect(executed == restoring, "the executed action " + FormatVector(executed) +
-                                        " is not the env's restoring action " +
-                                        FormatVector(restoring));
-    }
-  }
+  if (effects & kStopsMotion) ExpectStopsMotion(rig);
+  if (effects & kSetsAction) ExpectSetsAction(rig, executed);
   if (effects == kNoEffect) {
     Expect(executed == action, "an intervention without effects changed the action");
-    // The whole trajectory, guarded by it, is the unguarded one.
-    auto plain = MakeEnv(*p.env);
-    Guard none(*plain, Who(PluginKind::kEnv, p.env->name), nullptr, "", {});
-    Eigen::VectorXd obs_a, obs_b;
-    rig.env->Reset(24, obs_a);
-    plain->Reset(24, obs_b);
-    Rng actions(5);
-    StepResult ra, rb;
-    std::int64_t contacts = 0;
-    for (int t = 0; t < 400; ++t) {
-      SampleInto(rig.env->action_space(), actions, action);
-      rig.guard->Step(action, ra);
-      none.Step(action, rb);
-      contacts += rig.guard->record().contact ? 1 : 0;
-      Expect(ra.observation == rb.observation && ra.reward == rb.reward &&
-                 ra.terminated == rb.terminated && ra.truncated == rb.truncated,
-             "the trajectory differs from the unguarded one at step " + std::to_string(t));
-      if (ra.terminated || ra.truncated) {
-        rig.env->Reset(std::nullopt, obs_a);
-        plain->Reset(std::nullopt, obs_b);
-      }
-    }
+    ExpectTrajectoryUnchanged(rig, p);
   }
+}
+
+/// The checks every plugin gets.
+std::vector<Check> CommonChecks() {
+  return {
+      {"defaults-construct", "the defaults validate and construct", DefaultsConstruct},
+      {"schema-documented", "version, summary, and a one-line doc for every snake_case key",
+       SchemaIsDocumented},
+      {"unknown-key-rejected", "an unknown key is an error naming plugin and key",
+       UnknownKeyIsRejected},
+      {"out-of-range-rejected", "a value just outside each range is an error naming the key",
+       OutOfRangeIsRejected},
+      {"values-round-trip", "resolved values written as text resolve to the same values",
+       ValuesRoundTripAsText},
+      {"create-destroy-loop", "objects are created and destroyed repeatedly", CreateDestroyLoop},
+  };
+}
+
+std::vector<Check> EnvChecks() {
+  return {{"spaces-well-formed", "non-empty spaces, positive episode limit, finite threshold",
+           EnvSpacesAreWellFormed},
+          {"reset-in-space", "reset observations lie in the observation space",
+           EnvResetObservationIsInSpace},
+          {"same-seed-same-trajectory", "same seed and actions give a bit-identical trajectory",
+           EnvSameSeedSameTrajectory},
+          {"seeds-differ", "different seeds give different resets; reset() continues the stream",
+           EnvDifferentSeedsDifferentResets},
+          {"observations-are-copies", "returned observations do not alias the env's state",
+           EnvObservationsAreCopies},
+          {"random-steps-finite", "1,000 random steps give finite values inside the space",
+           EnvRandomStepsStayFiniteAndInSpace},
+          {"truncation-at-limit", "truncated exactly at max_episode_steps, never before or after",
+           EnvTruncatesExactlyAtTheLimit},
+          {"step-after-end-throws", "Step() after the end of an episode throws ContractError",
+           EnvStepAfterEndThrows},
+          {"signals-usable", "signals are named, finite, and their restoring actions are valid",
+           EnvSignalsAreUsable},
+          {"signal-coordinates", "a signal's generalized coordinate moves it one to one",
+           EnvSignalCoordinatesMoveTheirSignal},
+          {"generalized-state-round-trip", "a written generalized state reads back and steps alike",
+           EnvGeneralizedStateRoundTrips},
+          {"saved-state-continues", "a state saved mid-episode and loaded continues bit for bit",
+           EnvSavedStateContinuesIdentically}};
+}
+
+std::vector<Check> AgentChecks() {
+  return {
+      {"actions-in-space", "actions lie in Discrete and Box action spaces", AgentActionsAreInSpace},
+      {"same-seed-same-actions", "the same seed gives the same actions", AgentSameSeedSameActions},
+      {"save-load-round-trip", "a loaded agent acts like the saved one", AgentSaveLoadRoundTrips},
+      {"update-finite", "Update() on a small rollout gives finite metrics",
+       AgentUpdateGivesFiniteMetrics}};
+}
+
+/// The last value of `key` in `settings`, if any.
+std::optional<std::string> SettingOf(const Settings& settings, const std::string& key) {
+  std::optional<std::string> value;
+  for (const auto& [k, v] : settings) {
+    if (k == key) value = v;
+  }
+  return value;
+}
+
+/// The signals boundary `b` (with `settings`) watches on env `e`: its signal where the env has
+/// it; else, for the default signal, each of the env's signals, and for a chosen one, none.
+std::vector<std::string> SignalsToWatch(const PluginEntry& b, const Settings& settings,
+                                        const PluginEntry& e) {
+  const ParamSpec* spec = b.schema.Find("signal");
+  const std::optional<std::string> chosen = SettingOf(settings, "signal");
+  const std::string signal = chosen ? *chosen
+                             : spec && std::holds_alternative<std::string>(spec->default_value)
+                                 ? std::get<std::string>(spec->default_value)
+                                 : "";
+  auto env = MakeEnv(e);
+  if (spec == nullptr || env->FindSignal(signal) >= 0) return {signal};
+  std::vector<std::string> signals;
+  if (chosen) return signals;
+  for (const auto& s : env->signals()) signals.push_back(s.name);
+  return signals;
 }
 
 }  // namespace
@@ -788,84 +953,32 @@ const char* StatusName(Status status) {
 }
 
 std::vector<Check> ChecksFor(PluginKind kind) {
-  std::vector<Check> checks = {
-      {"defaults-construct", "the defaults validate and construct", DefaultsConstruct},
-      {"schema-documented", "version, summary, and a one-line doc for every snake_case key",
-       SchemaIsDocumented},
-      {"unknown-key-rejected", "an unknown key is an error naming plugin and key",
-       UnknownKeyIsRejected},
-      {"out-of-range-rejected", "a value just outside each range is an error naming the key",
-       OutOfRangeIsRejected},
-      {"values-round-trip", "resolved values written as text resolve to the same values",
-       ValuesRoundTripAsText},
-      {"create-destroy-loop", "objects are created and destroyed repeatedly", CreateDestroyLoop},
-  };
-  auto add = [&](std::vector<Check> more) {
-    checks.insert(checks.end(), more.begin(), more.end());
-  };
-  switch (kind) {
-    case PluginKind::kEnv:
-      add({{"spaces-well-formed", "non-empty spaces, positive episode limit, finite threshold",
-            EnvSpacesAreWellFormed},
-           {"reset-in-space", "reset observations lie in the observation space",
-            EnvResetObservationIsInSpace},
-           {"same-seed-same-trajectory", "same seed and actions give a bit-identical trajectory",
-            EnvSameSeedSameTrajectory},
-           {"seeds-differ", "different seeds give different resets; reset() continues the stream",
-            EnvDifferentSeedsDifferentResets},
-           {"observations-are-copies", "returned observations do not alias the env's state",
-            EnvObservationsAreCopies},
-           {"random-steps-finite", "1,000 random steps give finite values inside the space",
-            EnvRandomStepsStayFiniteAndInSpace},
-           {"truncation-at-limit", "truncated exactly at max_episode_steps, never before or after",
-            EnvTruncatesExactlyAtTheLimit},
-           {"step-after-end-throws", "Step() after the end of an episode throws ContractError",
-            EnvStepAfterEndThrows},
-           {"signals-usable", "signals are named, finite, and their restoring actions are valid",
-            EnvSignalsAreUsable},
-           {"signal-coordinates", "a signal's generalized coordinate moves it one to one",
-            EnvSignalCoordinatesMoveTheirSignal},
-           {"generalized-state-round-trip",
-            "a written generalized state reads back and steps alike",
-            EnvGeneralizedStateRoundTrips},
-           {"saved-state-continues", "a state saved mid-episode and loaded continues bit for bit",
-            EnvSavedStateContinuesIdentically}});
-      break;
-    case PluginKind::kAgent:
-      add({{"actions-in-space", "actions lie in Discrete and Box action spaces",
-            AgentActionsAreInSpace},
-           {"same-seed-same-actions", "the same seed gives the same actions",
-            AgentSameSeedSameActions},
-           {"save-load-round-trip", "a loaded agent acts like the saved one",
-            AgentSaveLoadRoundTrips},
-           {"update-finite", "Update() on a small rollout gives finite metrics",
-            AgentUpdateGivesFiniteMetrics}});
-      break;
-    case PluginKind::kBoundary:
-    case PluginKind::kIntervention:
-      break;  // their behaviour is checked in pairs: PairChecks()
-  }
+  std::vector<Check> checks = CommonChecks();
+  const std::vector<Check> own = kind == PluginKind::kEnv     ? EnvChecks()
+                                 : kind == PluginKind::kAgent ? AgentChecks()
+                                                              : std::vector<Check>{};
+  // Boundaries and interventions have no checks of their own: they are checked in pairs
+  // (PairChecks()).
+  checks.insert(checks.end(), own.begin(), own.end());
   return checks;
 }
 
-std::vector<Pairing> Pairings(const Registry& registry) {
+std::vector<Pairing> Pairings(const Registry& registry, const PluginEntry* subject,
+                              const Settings& settings) {
   std::vector<Pairing> out;
   for (const auto* b : registry.List(PluginKind::kBoundary)) {
-    const ParamSpec* signal = b->schema.Find("signal");
-    const std::string default_signal =
-        signal && std::holds_alternative<std::string>(signal->default_value)
-            ? std::get<std::string>(signal->default_value)
-            : "";
+    const bool b_is_subject = subject == b;
+    if (subject != nullptr && subject->kind == PluginKind::kBoundary && !b_is_subject) continue;
+    const Settings b_settings = b_is_subject ? settings : Settings{};
     for (const auto* e : registry.List(PluginKind::kEnv)) {
-      auto env = MakeEnv(*e);
-      std::vector<std::string> signals;
-      if (signal == nullptr || env->FindSignal(default_signal) >= 0) {
-        signals.push_back(default_signal);
-      } else {
-        for (const auto& s : env->signals()) signals.push_back(s.name);
-      }
+      const std::vector<std::string> signals = SignalsToWatch(*b, b_settings, *e);
       for (const auto* i : registry.List(PluginKind::kIntervention)) {
-        for (const auto& s : signals) out.push_back({b, i, e, s});
+        const bool i_is_subject = subject == i;
+        if (subject != nullptr && subject->kind == PluginKind::kIntervention && !i_is_subject) {
+          continue;
+        }
+        const Settings i_settings = i_is_subject ? settings : Settings{};
+        for (const auto& s : signals) out.push_back({b, i, e, s, b_settings, i_settings});
       }
     }
   }
@@ -904,8 +1017,9 @@ Result Run(const PairCheck& check, const Registry& registry, const Pairing& pair
   return Guarded([&] { check.run(registry, pairing); });
 }
 
-Result Run(const Check& check, const Registry& registry, const PluginEntry& entry) {
-  return Guarded([&] { check.run(registry, entry); });
+Result Run(const Check& check, const Registry& registry, const PluginEntry& entry,
+           const Settings& settings) {
+  return Guarded([&] { check.run(registry, entry, settings); });
 }
 
 }  // namespace spotter::conformance

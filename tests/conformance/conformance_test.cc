@@ -134,6 +134,32 @@ TEST(Discovery, EveryBuiltPluginIsDiscoveredAndNothingElse) {
   for (const auto& problem : Discovered().problems()) ADD_FAILURE() << problem.message;
 }
 
+TEST(Discovery, PairingsOfOneSubjectCarryItsSettings) {
+  const auto& r = Discovered();
+  const PluginEntry& ring = r.Find(PluginKind::kBoundary, "ring-angle");
+  const Settings limit = {{"limit", "20"}};
+  const auto pairings = conformance::Pairings(r, &ring, limit);
+  ASSERT_FALSE(pairings.empty());
+  for (const auto& p : pairings) {
+    EXPECT_EQ(p.boundary, &ring);
+    EXPECT_EQ(p.boundary_settings, limit);
+    EXPECT_TRUE(p.intervention_settings.empty());
+  }
+  // A chosen signal replaces the default one; envs without it are left out.
+  const auto chosen = conformance::Pairings(r, &ring, {{"signal", "hinge2_angle"}});
+  ASSERT_FALSE(chosen.empty());
+  for (const auto& p : chosen) {
+    EXPECT_EQ(p.signal, "hinge2_angle");
+    EXPECT_EQ(p.env->name, "inverted-double-pendulum");
+  }
+  const PluginEntry& push = r.Find(PluginKind::kIntervention, "push");
+  for (const auto& p : conformance::Pairings(r, &push, {{"magnitude", "0.5"}})) {
+    EXPECT_EQ(p.intervention, &push);
+    EXPECT_TRUE(p.boundary_settings.empty());
+    EXPECT_EQ(p.intervention_settings, (Settings{{"magnitude", "0.5"}}));
+  }
+}
+
 TEST(Discovery, EveryKindHasItsChecks) {
   EXPECT_GT(conformance::ChecksFor(PluginKind::kEnv).size(),
             conformance::ChecksFor(PluginKind::kBoundary).size());
