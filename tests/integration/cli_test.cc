@@ -311,6 +311,84 @@ TEST(Cli, CheckFindsTheBugsOfASloppyEnv) {
                                "state"));
 }
 
+TEST(Cli, CheckFailuresPrintsOnlyTheFailingChecks) {
+  const auto good = Spotter("check cartpole --failures");
+  EXPECT_EQ(good.code, 0) << good.out << good.err;
+  const auto lines = SplitLines(good.out);
+  ASSERT_EQ(lines.size(), 2u) << good.out;  // the plugin's header and the summary
+  EXPECT_THAT(lines[0], HasSubstr("env 'cartpole' "));
+  EXPECT_THAT(lines[1], HasSubstr(" passed, 0 failed"));
+  EXPECT_THAT(good.out, ::testing::Not(HasSubstr("pass  ")));
+  EXPECT_EQ(Spotter("check cartpole -q").out, good.out);
+  EXPECT_EQ(Spotter("check cartpole --quiet").out, good.out);
+
+  const auto bad =
+      Spotter(std::string("check '") + SPOTTER_FIXTURE_DIR + "/sloppy_env.so' --failures");
+  EXPECT_EQ(bad.code, 1) << bad.out << bad.err;
+  EXPECT_THAT(bad.out, HasSubstr("fail  seeds-differ: reset(1) twice gave different observations"));
+  EXPECT_THAT(bad.out, HasSubstr("fail  truncation-at-limit"));
+  EXPECT_THAT(bad.out, HasSubstr(" failed, "));
+  const auto bad_lines = SplitLines(bad.out);
+  EXPECT_THAT(bad_lines.front(), HasSubstr("env 'fixture-sloppy' "));
+  for (std::size_t i = 1; i + 1 < bad_lines.size(); ++i) {
+    EXPECT_EQ(bad_lines[i].rfind("fail  ", 0), 0u) << bad_lines[i];
+  }
+}
+
+TEST(Cli, CheckSetRunsTheChecksWithTheGivenSettings) {
+  const auto o = Spotter("check ring-angle --set boundary.limit=20");
+  EXPECT_EQ(o.code, 0) << o.out << o.err;
+  EXPECT_THAT(o.out, HasSubstr("pass  ring-angle x nudge on cartpole (pole_angle): effects-hold"));
+  EXPECT_THAT(o.out, HasSubstr(" passed, 0 failed"));
+  // A ring of width 0 is touched everywhere, so a nudge cannot move the pole inside it: the
+  // failure shows that the setting reached the boundary the checks built.
+  const auto zero = Spotter("check ring-angle --set boundary.limit=0 --failures");
+  EXPECT_EQ(zero.code, 1) << zero.out << zero.err;
+  EXPECT_THAT(zero.out,
+              HasSubstr("fail  ring-angle x nudge on cartpole (pole_angle): effects-hold: "
+                        "after the intervention the signal is still on the boundary"));
+  EXPECT_THAT(Spotter("check ring-angle").out, ::testing::Not(HasSubstr("fail  ")));
+}
+
+TEST(Cli, CheckSetOfAnotherKindOrAnUnknownKeyIsOneLineExitTwo) {
+  const auto kind = Spotter("check ring-angle --set env.max_episode_steps=5");
+  EXPECT_EQ(kind.code, 2) << kind.out;
+  EXPECT_EQ(Lines(kind.err), 1) << kind.err;
+  EXPECT_THAT(kind.err, HasSubstr("--set 'env.max_episode_steps=5': prefix 'env' is not the kind "
+                                  "of the plugin checked (boundary 'ring-angle'); allowed: "
+                                  "boundary.KEY"));
+  const auto key = Spotter("check ring-angle --set boundary.nope=5");
+  EXPECT_EQ(key.code, 2) << key.out;
+  EXPECT_EQ(Lines(key.err), 1) << key.err;
+  EXPECT_THAT(key.err, HasSubstr("boundary 'ring-angle': unknown parameter 'nope'"));
+  const auto shape = Spotter("check ring-angle --set limit=5");
+  EXPECT_EQ(shape.code, 2);
+  EXPECT_THAT(shape.err, HasSubstr("--set 'limit=5' is not PREFIX.KEY=VALUE"));
+}
+
+TEST(Cli, CheckSkipLinesAreSentences) {
+  // Skips of every kind: contacts that cannot be forced (the fixture boundary is never touched),
+  // a pairing that does not bind (ring-angle on tip_height, which no nudge can move) and an env
+  // without generalized state.
+  const std::string fixtures = SPOTTER_FIXTURE_DIR;
+  const std::string out = Spotter("check '" + fixtures + "/good.so'").out +
+                          Spotter("check ring-angle").out +
+                          Spotter("check '" + fixtures + "/sloppy_env.so'").out;
+  int skips = 0;
+  for (const auto& line : SplitLines(out)) {
+    if (line.rfind("skip  ", 0) != 0) continue;
+    ++skips;
+    EXPECT_THAT(line, ::testing::Not(HasSubstr(", and up"))) << line;
+    EXPECT_THAT(line, ::testing::Not(HasSubstr(", moved "))) << line;
+    EXPECT_NE(line.back(), ',') << line;
+  }
+  EXPECT_GT(skips, 3);
+  EXPECT_THAT(out, HasSubstr("cannot force a contact: moving each generalized coordinate and "
+                             "velocity in turn up to 10 units up or down never reached the "
+                             "boundary"));
+  EXPECT_THAT(out, HasSubstr("effects-hold: the pairing does not bind: intervention 'nudge'"));
+}
+
 TEST(Cli, CheckOfAFileThatCannotLoadFails) {
   const auto o = Spotter(std::string("check '") + SPOTTER_FIXTURE_DIR + "/abi_older.so'");
   EXPECT_EQ(o.code, 2);
