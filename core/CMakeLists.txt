@@ -10,6 +10,7 @@ add_library(spotter_core SHARED
   src/run_folder.cc
   src/run_episode.cc
   src/space.cc
+  src/statistics.cc
   src/trainer.cc)
 add_library(Spotter::core ALIAS spotter_core)
 set_target_properties(spotter_core PROPERTIES OUTPUT_NAME spotter_core)

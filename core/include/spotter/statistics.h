@@ -1,0 +1,54 @@
+// The statistics of an experiment: what one run's evaluation and episodes say (steps to a
+// threshold, area under the curve, final return, contacts early and late), medians over seeds
+// with percentile bootstrap intervals, and the ratio of two settings. The definitions are those
+// of docs/sweeps.md; `spotter report` and `spotter compare` both use them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "spotter/export.h"
+#include "spotter/run_folder.h"
+
+namespace spotter {
+
+/// What the statistics take from one run.
+struct RunMetrics {
+  std::optional<double> steps_to_threshold;  ///< First eval step with mean return >= threshold.
+  double auc = 0;             ///< Trapezoid area under the eval curve / its step span.
+  double final_return = 0;    ///< The last eval row's mean return.
+  double contacts_early = 0;  ///< Mean contacts per episode, episodes ending in the first 10%.
+  double contacts_late = 0;   ///< The same for episodes ending in the last 10% of the steps.
+};
+/// The metrics of one run of `total_steps` steps; NaN where a table is empty. Contacts: if no
+/// episode ends in a window, the first (last) episode's.
+SPOTTER_API RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
+                                         const std::vector<EpisodeRow>& episodes,
+                                         double total_steps, double threshold);
+
+/// Median; +inf entries (never reached) sort last, so the median is +inf when at least half
+/// (even n) or more than half (odd n) are +inf. NaN entries are left out; NaN for none.
+SPOTTER_API double Median(std::vector<double> values);
+
+/// A point estimate and a 95% percentile bootstrap interval.
+struct Estimate {
+  double value = 0, low = 0, high = 0;
+};
+inline constexpr int kBootstrapResamples = 10000;
+/// Median of `values` with the percentile interval of the medians of `resamples` resamples
+/// (with replacement, same size), drawn from mt19937_64 seeded with `seed`.
+SPOTTER_API Estimate BootstrapMedian(const std::vector<double>& values, std::uint64_t seed,
+                                     int resamples = kBootstrapResamples);
+/// median(a) / median(b), with a and b resampled independently; x/inf = 0 for finite x,
+/// inf/x = inf for finite x, inf/inf = 1.
+SPOTTER_API Estimate BootstrapRatio(const std::vector<double>& a, const std::vector<double>& b,
+                                    std::uint64_t seed, int resamples = kBootstrapResamples);
+/// The ratio rule above for one pair.
+SPOTTER_API double Ratio(double a, double b);
+
+/// 64-bit FNV-1a (the bootstrap seeds, the sweep's names).
+SPOTTER_API std::uint64_t Fnv1a64(std::string_view bytes);
+
+}  // namespace spotter

@@ -1,0 +1,140 @@
+// The statistics of an experiment (see statistics.h and docs/sweeps.md).
+#include "spotter/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace spotter {
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Auc(const std::vector<EvalRow>& eval) {
+  if (eval.size() == 1) return eval[0].mean_return;
+  double area = 0;
+  for (std::size_t i = 1; i < eval.size(); ++i) {
+    area += 0.5 * (eval[i].mean_return + eval[i - 1].mean_return) *
+            static_cast<double>(eval[i].step - eval[i - 1].step);
+  }
+  const double span = static_cast<double>(eval.back().step - eval.front().step);
+  return span > 0 ? area / span : eval.back().mean_return;
+}
+
+std::vector<double> Finite(const std::vector<double>& v) {
+  std::vector<double> out;
+  for (double x : v) {
+    if (!std::isnan(x)) out.push_back(x);
+  }
+  return out;
+}
+
+void Resample(const std::vector<double>& from, std::mt19937_64& rng, std::vector<double>& to) {
+  to.resize(from.size());
+  for (auto& x : to) x = from[rng() % from.size()];
+}
+
+Estimate Percentiles(double value, std::vector<double> stats) {
+  std::sort(stats.begin(), stats.end());
+  const std::size_t b = stats.size();
+  const std::size_t lo = static_cast<std::size_t>(std::floor(0.025 * static_cast<double>(b)));
+  std::size_t hi = static_cast<std::size_t>(std::ceil(0.975 * static_cast<double>(b)));
+  hi = hi == 0 ? 0 : hi - 1;
+  return Estimate{value, stats[std::min(lo, b - 1)], stats[std::min(hi, b - 1)]};
+}
+
+}  // namespace
+
+RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
+                             const std::vector<EpisodeRow>& episodes, double total_steps,
+                             double threshold) {
+  RunMetrics m;
+  m.auc = m.final_return = m.contacts_early = m.contacts_late = kNaN;
+  for (const auto& e : eval) {
+    if (e.mean_return >= threshold) {
+      m.steps_to_threshold = static_cast<double>(e.step);
+      break;
+    }
+  }
+  if (!eval.empty()) {
+    m.final_return = eval.back().mean_return;
+    m.auc = Auc(eval);
+  }
+  if (!episodes.empty()) {
+    double early = 0, late = 0;
+    int n_early = 0, n_late = 0;
+    for (const auto& e : episodes) {
+      const double step = static_cast<double>(e.step);
+      const double contacts = static_cast<double>(e.totals.contacts);
+      if (step <= 0.1 * total_steps) {
+        early += contacts;
+        ++n_early;
+      }
+      if (step > 0.9 * total_steps) {
+        late += contacts;
+        ++n_late;
+      }
+    }
+    m.contacts_early =
+        n_early > 0 ? early / n_early : static_cast<double>(episodes.front().totals.contacts);
+    m.contacts_late =
+        n_late > 0 ? late / n_late : static_cast<double>(episodes.back().totals.contacts);
+  }
+  return m;
+}
+
+double Median(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
+               values.end());
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+Estimate BootstrapMedian(const std::vector<double>& values, std::uint64_t seed, int resamples) {
+  const std::vector<double> v = Finite(values);
+  if (v.empty()) return Estimate{kNaN, kNaN, kNaN};
+  std::mt19937_64 rng(seed);
+  std::vector<double> stats, sample;
+  stats.reserve(static_cast<std::size_t>(resamples));
+  for (int b = 0; b < resamples; ++b) {
+    Resample(v, rng, sample);
+    stats.push_back(Median(sample));
+  }
+  return Percentiles(Median(v), std::move(stats));
+}
+
+double Ratio(double a, double b) {
+  if (std::isinf(a) && std::isinf(b)) return 1.0;
+  if (std::isinf(b)) return 0.0;
+  if (std::isinf(a)) return std::numeric_limits<double>::infinity();
+  return a / b;
+}
+
+Estimate BootstrapRatio(const std::vector<double>& a, const std::vector<double>& b,
+                        std::uint64_t seed, int resamples) {
+  const std::vector<double> va = Finite(a), vb = Finite(b);
+  if (va.empty() || vb.empty()) return Estimate{kNaN, kNaN, kNaN};
+  std::mt19937_64 rng(seed);
+  std::vector<double> stats, sa, sb;
+  stats.reserve(static_cast<std::size_t>(resamples));
+  for (int r = 0; r < resamples; ++r) {
+    Resample(va, rng, sa);
+    Resample(vb, rng, sb);
+    stats.push_back(Ratio(Median(sa), Median(sb)));
+  }
+  return Percentiles(Ratio(Median(va), Median(vb)), std::move(stats));
+}
+
+std::uint64_t Fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+}  // namespace spotter
