@@ -1,6 +1,7 @@
 add_library(spotter_core SHARED
   src/band_boundary.cc
   src/conformance.cc
+  src/experiment.cc
   src/guard.cc
   src/interfaces.cc
   src/io.cc

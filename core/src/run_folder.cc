@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -494,6 +495,25 @@ SweepRunInfo RunFolder::ReadSweepInfo() const {
     throw Error("'" + file.string() + "' is not a sweep run's settings: " + e.what());
   }
   return i;
+}
+
+std::vector<fs::path> RunFolder::FindSweepRuns(const fs::path& root) {
+  if (!fs::is_directory(root)) throw ParamError("'" + root.string() + "' is not a folder");
+  std::vector<fs::path> found;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
+       ++it) {
+    if (it->is_directory() && it->path().filename() == kCheckpoints) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    if (it->path().filename() == kSweepInfo) found.push_back(it->path().parent_path());
+  }
+  std::sort(found.begin(), found.end());
+  if (found.empty()) {
+    throw ParamError("'" + root.string() + "' holds no sweep runs (no " + kSweepInfo +
+                     " below it)");
+  }
+  return found;
 }
 
 void RunFolder::WriteRunSpec(const std::string& yaml) const {

@@ -169,6 +169,9 @@ class SPOTTER_API RunFolder {
   void WriteSweepInfo(const SweepRunInfo& info) const;  ///< Once: kept if already there.
   bool HasSweepInfo() const;
   SweepRunInfo ReadSweepInfo() const;
+  /// The sweep run folders below `root` (each with a settings.json; checkpoints are not
+  /// searched), sorted. @throws ParamError when `root` is no folder or holds none.
+  static std::vector<std::filesystem::path> FindSweepRuns(const std::filesystem::path& root);
   void WriteRunSpec(const std::string& yaml) const;
   std::filesystem::path RunSpecFile() const;
 

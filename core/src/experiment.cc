@@ -1,0 +1,402 @@
+// An experiment's settings, thresholds, statistics, baselines and verdicts (see experiment.h
+// and docs/sweeps.md).
+#include "spotter/experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <tuple>
+
+#include "spotter/error.h"
+
+namespace spotter {
+namespace fs = std::filesystem;
+namespace {
+
+const double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kAbsent = "(none)";
+
+bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+bool HasBoundary(const SettingMap& s) {
+  const auto it = s.find("boundary");
+  return it != s.end() && it->second != "none";
+}
+
+/// The values `key` takes in `settings`, in order of appearance; nothing for a boundary key in a
+/// setting without boundary.
+std::vector<std::string> ValuesOf(const std::vector<SettingMap>& settings, const std::string& key) {
+  std::vector<std::string> values;
+  for (const auto& s : settings) {
+    if (IsBoundaryKey(key) && key != "boundary" && !HasBoundary(s)) continue;
+    const auto it = s.find(key);
+    const std::string v = it == s.end() ? kAbsent : it->second;
+    if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
+  }
+  return values;
+}
+
+std::string Hex(std::uint64_t h) {
+  static const char* kHex = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int k = 0; k < 16; ++k) s[15 - k] = kHex[(h >> (4 * k)) & 0xf];
+  return s;
+}
+
+std::string SettingId(const SettingMap& s) {
+  std::string text;
+  for (const auto& [k, v] : s) text += k + "=" + v + "\n";
+  return Hex(Fnv1a64(text));
+}
+
+/// Reads what the statistics need; the folder must be a finished run.
+void ReadResults(ExperimentRun& r) {
+  const RunFolder folder(r.dir);
+  folder.RequireRun();
+  r.summary = folder.ReadSummary();
+  r.record = folder.ReadConfig();
+  r.setting = r.record.Setting();
+  r.env = r.record.env.name;
+  r.eval = folder.ReadEval();
+  r.episodes = folder.ReadEpisodes();
+  r.complete = true;
+}
+
+/// The group of a complete run's setting, made on first sight.
+SettingGroup& GroupOf(Experiment& x, std::map<SettingMap, std::size_t>& index,
+                      const ExperimentRun& r) {
+  const auto [it, fresh] = index.emplace(r.setting, x.groups.size());
+  if (fresh) {
+    SettingGroup g;
+    g.env = r.env;
+    g.setting = r.setting;
+    g.baseline = !HasBoundary(r.setting);
+    g.id = SettingId(r.setting);
+    g.setting_index = static_cast<int>(x.groups.size());
+    if (r.sweep) {
+      g.id = r.sweep->setting_id;
+      g.label = r.sweep->setting;
+      g.panel = r.sweep->panel;
+      g.setting_index = r.sweep->setting_index;
+    }
+    x.groups.push_back(std::move(g));
+  }
+  return x.groups[it->second];
+}
+
+Threshold ThresholdOf(const Experiment& x, const std::string& env, const ThresholdChoice& t) {
+  if (const auto it = t.per_env.find(env); it != t.per_env.end()) {
+    return {it->second, "--threshold " + env + "="};
+  }
+  if (t.all) return {t.all, "--threshold"};
+  for (const auto& r : x.runs) {
+    if (r->env == env && r->sweep && r->sweep->threshold) {
+      return {r->sweep->threshold, "the sweep file's sweep.threshold"};
+    }
+  }
+  for (const auto& r : x.runs) {
+    if (r->env == env && r->complete) {
+      return {r->summary.threshold, "the env's reward_threshold in summary.json"};
+    }
+  }
+  return {std::nullopt, "none: give --threshold"};
+}
+
+void ComputeStatistics(SettingGroup& g, std::optional<double> threshold) {
+  std::vector<double> steps, auc, fin, early, late;
+  for (const auto* r : g.runs) {
+    const auto m = ComputeRunMetrics(r->eval, r->episodes, static_cast<double>(r->summary.steps),
+                                     threshold.value_or(kInf));
+    g.metrics.push_back(m);
+    steps.push_back(m.steps_to_threshold.value_or(kInf));
+    g.reached += m.steps_to_threshold ? 1 : 0;
+    auc.push_back(m.auc);
+    fin.push_back(m.final_return);
+    early.push_back(m.contacts_early);
+    late.push_back(m.contacts_late);
+  }
+  auto seed_of = [&](const char* what) { return Fnv1a64(g.env + "/" + g.id + "/" + what); };
+  g.steps = BootstrapMedian(steps, seed_of("steps"));
+  g.auc = BootstrapMedian(auc, seed_of("auc"));
+  g.final_return = BootstrapMedian(fin, seed_of("final"));
+  g.early = BootstrapMedian(early, seed_of("early"));
+  g.late = BootstrapMedian(late, seed_of("late"));
+}
+
+/// The no-boundary group of the same env and training; else, if allowed, the env's only one.
+int FindBaseline(const Experiment& x, const SettingGroup& g, bool only_baseline_fallback) {
+  int match = -1, only = -1, count = 0;
+  const SettingMap training = TrainingPart(g.setting);
+  for (std::size_t i = 0; i < x.groups.size(); ++i) {
+    const SettingGroup& b = x.groups[i];
+    if (b.env != g.env || !b.baseline) continue;
+    ++count;
+    only = static_cast<int>(i);
+    if (!g.setting.empty() && !b.setting.empty() && TrainingPart(b.setting) == training) {
+      match = static_cast<int>(i);
+    }
+  }
+  if (match < 0 && only_baseline_fallback && count == 1) match = only;
+  return match;
+}
+
+std::string Verdict(const SettingGroup& g, const SettingGroup& b) {
+  if (std::isinf(b.steps.value)) return "baseline not reached";
+  if (std::isinf(g.steps.value)) return "not reached";
+  if (g.runs.size() < kMinSeedsForVerdict || b.runs.size() < kMinSeedsForVerdict) {
+    // A percentile bootstrap over one or two seeds says nothing about the spread.
+    return "too few seeds (" + std::to_string(g.runs.size()) + " and " +
+           std::to_string(b.runs.size()) + "; a verdict needs " +
+           std::to_string(kMinSeedsForVerdict) + " each)";
+  }
+  if (g.ratio.high < 1.0) return "faster";
+  if (g.ratio.low > 1.0) return "slower";
+  return "no clear difference";
+}
+
+void CompareWithBaseline(Experiment& x, SettingGroup& g, bool only_baseline_fallback) {
+  g.baseline_group = FindBaseline(x, g, only_baseline_fallback);
+  const SettingGroup* b = g.baseline_group < 0 ? nullptr : &x.groups[g.baseline_group];
+  if (b == nullptr || b->runs.empty() || g.runs.empty() || !x.thresholds[g.env].value) {
+    g.verdict = b == nullptr ? "no baseline" : "–";
+    return;
+  }
+  std::vector<double> a, base;
+  for (const auto& m : g.metrics) a.push_back(m.steps_to_threshold.value_or(kInf));
+  for (const auto& m : b->metrics) base.push_back(m.steps_to_threshold.value_or(kInf));
+  g.ratio = BootstrapRatio(a, base, Fnv1a64(g.env + "/" + g.id + "/ratio"));
+  g.has_ratio = true;
+  g.verdict = Verdict(g, *b);
+}
+
+/// Orders the groups, then thresholds, statistics, baselines and verdicts.
+void Analyze(Experiment& x, const ThresholdChoice& threshold, bool only_baseline_fallback) {
+  std::stable_sort(x.groups.begin(), x.groups.end(),
+                   [](const SettingGroup& a, const SettingGroup& b) {
+                     return std::tie(a.env, a.setting_index, a.label) <
+                            std::tie(b.env, b.setting_index, b.label);
+                   });
+  for (const auto& g : x.groups) {
+    if (!x.thresholds.count(g.env)) x.thresholds[g.env] = ThresholdOf(x, g.env, threshold);
+  }
+  for (auto& g : x.groups) ComputeStatistics(g, x.thresholds[g.env].value);
+  for (auto& g : x.groups) {
+    if (!g.baseline) CompareWithBaseline(x, g, only_baseline_fallback);
+  }
+}
+
+/// Every sweep run below `dirs`, the complete ones read whole.
+void FindSweepRuns(Experiment& x, const std::vector<fs::path>& dirs) {
+  std::set<std::string> seen;
+  for (const auto& d : dirs) {
+    for (const auto& dir : RunFolder::FindSweepRuns(d)) {
+      auto r = std::make_unique<ExperimentRun>();
+      r->dir = dir;
+      const RunFolder folder(dir);
+      r->sweep = folder.ReadSweepInfo();
+      if (!seen.insert(r->sweep->run_id).second) {
+        ++x.duplicates;
+        continue;
+      }
+      r->env = r->sweep->env;
+      if (folder.IsDone()) ReadResults(*r);
+      x.runs.push_back(std::move(r));
+    }
+  }
+}
+
+/// The groups of a sweep: complete runs by setting, the others by their sweep's setting id.
+void GroupSweepRuns(Experiment& x) {
+  std::map<SettingMap, std::size_t> index;
+  std::map<std::pair<std::string, std::string>, std::size_t> by_id;
+  for (const auto& r : x.runs) {
+    if (!r->complete) continue;
+    SettingGroup& g = GroupOf(x, index, *r);
+    g.runs.push_back(r.get());
+    by_id.emplace(std::make_pair(r->env, r->sweep->setting_id),
+                  static_cast<std::size_t>(&g - x.groups.data()));
+  }
+  for (const auto& r : x.runs) {
+    if (r->complete) continue;
+    const auto key = std::make_pair(r->env, r->sweep->setting_id);
+    auto it = by_id.find(key);
+    if (it == by_id.end()) {
+      SettingGroup g;
+      g.env = r->env;
+      g.id = r->sweep->setting_id;
+      g.label = r->sweep->setting;
+      g.panel = r->sweep->panel;
+      g.setting_index = r->sweep->setting_index;
+      g.baseline = r->sweep->baseline;
+      x.groups.push_back(std::move(g));
+      it = by_id.emplace(key, x.groups.size() - 1).first;
+    }
+    ++x.groups[it->second].incomplete;
+  }
+}
+
+/// "no boundary" or the boundary's name, then KEY=VALUE for each key in `differing` (a boundary
+/// parameter without its "boundary." prefix).
+std::string DifferingLabel(const SettingMap& s, const std::vector<std::string>& differing) {
+  std::string label = HasBoundary(s) ? s.at("boundary") : "no boundary";
+  for (const auto& key : differing) {
+    const auto it = s.find(key);
+    if (key == "boundary" || it == s.end()) continue;
+    const std::string name = StartsWith(key, "boundary.") ? key.substr(9) : key;
+    label += " " + name + "=" + it->second;
+  }
+  return label;
+}
+
+/// @throws ParamError naming the keys outside the boundary that differ.
+void RequireOneTraining(const std::vector<SettingMap>& settings,
+                        const std::vector<std::string>& differing) {
+  std::string keys;
+  for (const auto& key : differing) {
+    if (IsBoundaryKey(key)) continue;
+    std::string values;
+    for (const auto& v : ValuesOf(settings, key)) values += (values.empty() ? "" : ", ") + v;
+    keys += (keys.empty() ? "" : "; ") + key + " (" + values + ")";
+  }
+  if (keys.empty()) return;
+  throw ParamError("the runs differ in more than the boundary: " + keys +
+                   "; give runs of one env, agent and training, or --mixed to compare each "
+                   "setting with the no-boundary runs of its own training");
+}
+
+}  // namespace
+
+bool IsBoundaryKey(const std::string& key) {
+  return key == "boundary" || key == "interventions" || StartsWith(key, "boundary:") ||
+         StartsWith(key, "boundary.") || StartsWith(key, "intervention.");
+}
+
+SettingMap TrainingPart(const SettingMap& setting) {
+  SettingMap out;
+  for (const auto& [k, v] : setting) {
+    if (!IsBoundaryKey(k)) out.emplace(k, v);
+  }
+  return out;
+}
+
+std::vector<std::string> DifferingKeys(const std::vector<SettingMap>& settings) {
+  std::set<std::string> keys;
+  for (const auto& s : settings) {
+    for (const auto& [k, v] : s) keys.insert(k);
+  }
+  std::vector<std::string> out;
+  for (const auto& key : keys) {
+    if (ValuesOf(settings, key).size() > 1) out.push_back(key);
+  }
+  return out;
+}
+
+int Experiment::Complete() const {
+  return static_cast<int>(
+      std::count_if(runs.begin(), runs.end(), [](const auto& r) { return r->complete; }));
+}
+int Experiment::Incomplete() const { return static_cast<int>(runs.size()) - Complete(); }
+
+std::vector<std::string> Experiment::Envs() const {
+  std::set<std::string> envs;
+  for (const auto& g : groups) envs.insert(g.env);
+  return {envs.begin(), envs.end()};
+}
+
+std::vector<const SettingGroup*> Experiment::GroupsOf(const std::string& env) const {
+  std::vector<const SettingGroup*> out;
+  for (const auto& g : groups) {
+    if (g.env == env) out.push_back(&g);
+  }
+  return out;
+}
+
+Experiment LoadSweepExperiment(const std::vector<fs::path>& dirs,
+                               const ThresholdChoice& threshold) {
+  Experiment x;
+  FindSweepRuns(x, dirs);
+  GroupSweepRuns(x);
+  Analyze(x, threshold, /*only_baseline_fallback=*/true);
+  return x;
+}
+
+Experiment LoadRunExperiment(const std::vector<fs::path>& dirs, const CompareOptions& options) {
+  Experiment x;
+  std::map<SettingMap, std::size_t> index;
+  for (const auto& dir : dirs) {
+    auto r = std::make_unique<ExperimentRun>();
+    r->dir = dir;
+    ReadResults(*r);
+    GroupOf(x, index, *r).runs.push_back(r.get());
+    x.runs.push_back(std::move(r));
+  }
+  std::vector<SettingMap> settings;
+  for (const auto& g : x.groups) settings.push_back(g.setting);
+  x.differing = DifferingKeys(settings);
+  if (!options.mixed) RequireOneTraining(settings, x.differing);
+  for (auto& g : x.groups) g.label = DifferingLabel(g.setting, x.differing);
+  Analyze(x, options.threshold, /*only_baseline_fallback=*/false);
+  return x;
+}
+
+LearningCurve MeanCurve(const SettingGroup& group) {
+  LearningCurve c;
+  const auto& runs = group.runs;
+  if (runs.empty() || runs[0]->eval.empty()) return c;
+  for (const auto& p : runs[0]->eval) c.step.push_back(static_cast<double>(p.step));
+  for (double x : c.step) {
+    double sum = 0, sum2 = 0, lo = kInf, hi = -kInf;
+    int n = 0;
+    for (const auto* r : runs) {
+      const auto& e = r->eval;
+      if (e.empty()) continue;
+      double y = e.back().mean_return;
+      if (x <= static_cast<double>(e.front().step)) {
+        y = e.front().mean_return;
+      } else {
+        for (std::size_t k = 1; k < e.size(); ++k) {
+          const double x0 = static_cast<double>(e[k - 1].step);
+          const double x1 = static_cast<double>(e[k].step);
+          if (x <= x1) {
+            y = e[k - 1].mean_return +
+                (x - x0) / (x1 - x0) * (e[k].mean_return - e[k - 1].mean_return);
+            break;
+          }
+        }
+      }
+      sum += y;
+      sum2 += y * y;
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+      ++n;
+    }
+    const double mean = sum / n;
+    const double sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1))) : 0.0;
+    c.mean.push_back(mean);
+    c.sd.push_back(sd);
+    c.low.push_back(std::max(mean - sd, lo));
+    c.high.push_back(std::min(mean + sd, hi));
+  }
+  return c;
+}
+
+std::vector<std::string> ReportCsvHeader() {
+  std::vector<std::string> h = {
+      "env",        column::kSetting.csv, "setting_id", "baseline", column::kSeeds.csv,
+      "incomplete", column::kReached.csv, "threshold"};
+  auto interval = [&](const std::string& name, const std::string& low_high) {
+    h.push_back(name);
+    h.push_back(low_high + "_low");
+    h.push_back(low_high + "_high");
+  };
+  interval(column::kSteps.csv, column::kSteps.csv);
+  interval(column::kRatio.csv, "ratio");
+  h.push_back(column::kVerdict.csv);
+  for (const Column& c : {column::kAuc, column::kFinal, column::kEarly, column::kLate}) {
+    interval(c.csv, c.csv);
+  }
+  return h;
+}
+
+}  // namespace spotter
