@@ -1,9 +1,52 @@
 #include "cli.h"
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace spotter::cli {
+
+ThresholdChoice ParseThresholds(const std::vector<std::string>& texts) {
+  ThresholdChoice choice;
+  for (const auto& t : texts) {
+    const auto eq = t.find('=');
+    const std::string value = eq == std::string::npos ? t : t.substr(eq + 1);
+    double v = 0;
+    const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (r.ec != std::errc() || r.ptr != value.data() + value.size() || !std::isfinite(v) ||
+        eq == 0) {
+      throw UsageError("--threshold '" + t +
+                       "' is not allowed; give VALUE or ENV=VALUE with a "
+                       "finite number, e.g. 475 or cartpole=475");
+    }
+    if (eq == std::string::npos) {
+      choice.all = v;
+    } else {
+      choice.per_env[t.substr(0, eq)] = v;
+    }
+  }
+  return choice;
+}
+
+std::string TableNumber(double v, int digits) {
+  if (std::isnan(v)) return "–";
+  if (std::isinf(v)) return v > 0 ? "not reached" : "-inf";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << v;
+  std::string s = o.str();
+  if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos)
+    s = s[0] == '-' ? s.substr(1) : s;
+  return s;
+}
+
+std::string WithInterval(const Estimate& e, int digits, bool show) {
+  if (!show || std::isnan(e.value)) return "–";
+  return TableNumber(e.value, digits) + " [" + TableNumber(e.low, digits) + ", " +
+         TableNumber(e.high, digits) + "]";
+}
 
 void AddCommonOptions(po::options_description& desc, CommonOptions& common) {
   desc.add_options()("help,h", "show this help")(

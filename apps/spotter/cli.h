@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "spotter/error.h"
+#include "spotter/experiment.h"
 #include "spotter/registry.h"
 
 namespace spotter::cli {
@@ -45,6 +46,14 @@ struct PrefixedSettings {
 };
 PrefixedSettings SplitSettings(const std::vector<std::string>& sets,
                                const std::vector<std::string>& allowed);
+
+/// `--threshold VALUE` and `--threshold ENV=VALUE` (repeatable). @throws UsageError.
+ThresholdChoice ParseThresholds(const std::vector<std::string>& texts);
+
+/// A number for a table: `digits` decimals, "–" for NaN, "not reached" for +inf.
+std::string TableNumber(double v, int digits);
+/// "VALUE [LOW, HIGH]" with TableNumber, or "–" when not `show` or NaN.
+std::string WithInterval(const Estimate& e, int digits, bool show);
 
 int RunList(const std::vector<std::string>& args);
 int RunDescribe(const std::vector<std::string>& args);

@@ -291,7 +291,8 @@ TEST(Sweep, BadInputIsOneLineAndExitTwo) {
   EXPECT_THAT(o.err, HasSubstr("holds no sweep runs"));
 }
 
-/// A synthetic run folder: settings.json, DONE, summary.json, eval.csv, episodes.csv.
+/// A synthetic run folder: settings.json, config.json (its setting: the limit of the ring, the
+/// seed), DONE, summary.json, eval.csv, episodes.csv.
 void FakeRun(const fs::path& root, const std::string& setting, const std::string& setting_id,
              int index, bool baseline, int seed, const std::vector<std::pair<int, double>>& eval,
              const std::vector<std::pair<int, int>>& episodes, bool done = true) {
@@ -314,6 +315,22 @@ void FakeRun(const fs::path& root, const std::string& setting, const std::string
   }
   s["config"] = config;
   Write(run / "settings.json", s.dump());
+  auto plugin = [](const std::string& name, const json& params) {
+    return json{{"name", name}, {"version", "1.0.0"}, {"file", ""}, {"params", params}};
+  };
+  json record = {{"format", 2},
+                 {"env", plugin("cartpole", json::object())},
+                 {"agent", plugin("ppo", json::object())},
+                 {"boundary", nullptr},
+                 {"interventions", json::array()},
+                 {"steps", 4000},
+                 {"seed", seed},
+                 {"eval_every", 1000},
+                 {"eval_episodes", 10},
+                 {"threads", 1},
+                 {"checkpoint_every", 0}};
+  if (!baseline) record["boundary"] = plugin("ring-angle", {{"limit", std::stod(setting_id)}});
+  Write(run / "config.json", record.dump());
   std::string e = "step,mean_return,std_return,episodes,mean_length\n";
   for (const auto& [step, ret] : eval) {
     e += std::to_string(step) + "," + std::to_string(ret) + ",0,10,100\n";
@@ -328,7 +345,8 @@ void FakeRun(const fs::path& root, const std::string& setting, const std::string
           std::to_string(contacts) + "," + std::to_string(contacts) + ",1,0\n";
   }
   Write(run / "episodes.csv", ep);
-  Write(run / "summary.json", json{{"steps", 4000}, {"threshold", 475.0}}.dump());
+  Write(run / "summary.json",
+        json{{"steps", 4000}, {"wall_seconds", 1.0}, {"threshold", 475.0}}.dump());
   if (done) Write(run / "DONE", "{}");
 }
 
@@ -387,7 +405,7 @@ TEST(Report, HandComputedNumbersOnSyntheticRuns) {
                             "[not reached, not reached] |"));
   EXPECT_THAT(md, HasSubstr("| ring-angle limit=10 | 2 | 2/2 | 1500 [1000, 2000] | 0.43 [0.25, "
                             "0.67] | too few seeds"));
-  EXPECT_THAT(md, HasSubstr("Threshold: 475 (the table of docs/sweeps.md"));
+  EXPECT_THAT(md, HasSubstr("Threshold: 475 (the env's reward_threshold in summary.json)"));
   EXPECT_TRUE(fs::exists(out / "cartpole.png"));
   // --threshold overrides: at 490 the baseline seed 2 never reaches.
   const auto o2 = Spotter("report '" + a.string() + "' '" + b.string() + "' --out '" +
