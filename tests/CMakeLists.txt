@@ -51,6 +51,13 @@ target_compile_definitions(cli_tests PRIVATE
 add_dependencies(cli_tests spotter ${fixture_targets})
 gtest_discover_tests(cli_tests TEST_PREFIX "cli." DISCOVERY_MODE PRE_TEST)
 
+# `spotter compare` on short training runs.
+add_executable(compare_tests integration/compare_test.cc)
+target_link_libraries(compare_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock)
+target_compile_definitions(compare_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
+add_dependencies(compare_tests spotter)
+gtest_discover_tests(compare_tests TEST_PREFIX "compare." DISCOVERY_MODE PRE_TEST)
+
 # Formatting is part of the tests.
 add_test(NAME style.clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 

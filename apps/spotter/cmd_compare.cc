@@ -1,165 +1,112 @@
-// spotter compare RUN... : a table of finished runs, grouped by setting (env, agent, boundary
-// and its parameters), with each group's median steps to the env's threshold and its ratio to
-// the group without boundary. The quick look; sweeps get a full report.
+// spotter compare RUN... [--threshold [ENV=]VALUE]... [--mixed]: a table of finished runs,
+// grouped by setting (everything in config.json but the seed, threads and files), labelled by
+// the parameters that differ between the groups, with each group's median steps to the
+// threshold and its ratio to the group without boundary. The quick look; sweeps get a full
+// report. The numbers come from the experiment library (spotter/experiment.h), as the report's.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli.h"
+#include "spotter/experiment.h"
 #include "spotter/format.h"
 
 namespace spotter::cli {
 namespace {
 
-using json = nlohmann::json;
-namespace fs = std::filesystem;
+std::string Round(double v, double scale) { return FormatDouble(std::round(v * scale) / scale); }
 
-json Read(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in)
-    throw UsageError("'" + file.parent_path().string() + "' is not a finished run (no " +
-                     file.filename().string() + ")");
-  return json::parse(in);
+void PrintDiffering(const Experiment& x) {
+  if (x.groups.size() < 2) {
+    std::cout << "one setting: the runs differ only in seed, threads and files\n";
+    return;
+  }
+  std::cout << "settings differ in:";
+  for (std::size_t k = 0; k < x.differing.size(); ++k) {
+    std::cout << (k ? ", " : " ") << x.differing[k];
+  }
+  std::cout << "\n\n";
 }
 
-struct RunRow {
-  std::string path, setting;
-  std::uint64_t seed = 0;
-  std::optional<double> steps_to_threshold;
-  double final_eval = 0, threshold = 0, early_contacts = 0, wall = 0, rate = 0;
-  bool has_boundary = false;
-};
-
-/// "ring-angle limit=10.8 penalty=-10" (the values that differ from nothing else are shown).
-std::string Setting(const json& config) {
-  if (config["boundary"].is_null()) return "no boundary";
-  std::string s = config["boundary"]["name"].get<std::string>();
-  for (const char* key : {"limit", "low", "high", "penalty"}) {
-    if (config["boundary"]["params"].contains(key)) {
-      const auto& v = config["boundary"]["params"][key];
-      s +=
-          std::string(" ") + key + "=" + (v.is_number() ? FormatDouble(v.get<double>()) : v.dump());
+void PrintRuns(const Experiment& x, int width) {
+  std::cout << std::left << std::setw(width) << column::kSetting.heading << std::setw(6) << "seed"
+            << std::setw(20) << column::kSteps.heading << std::setw(19) << column::kFinal.heading
+            << std::setw(10) << "wall s" << std::setw(14) << "env steps/s" << column::kEarly.heading
+            << '\n';
+  for (const SettingGroup& g : x.groups) {
+    for (std::size_t k = 0; k < g.runs.size(); ++k) {
+      const ExperimentRun& r = *g.runs[k];
+      const RunMetrics& m = g.metrics[k];
+      std::cout << std::left << std::setw(width) << g.label << std::setw(6) << r.record.seed
+                << std::setw(20)
+                << (m.steps_to_threshold ? FormatDouble(*m.steps_to_threshold) : "not reached")
+                << std::setw(19) << TableNumber(m.final_return, 1) << std::setw(10)
+                << Round(r.summary.wall_seconds, 100) << std::setw(14)
+                << Round(r.summary.steps_per_second, 1) << TableNumber(m.contacts_early, 2) << '\n';
     }
   }
-  std::string names;
-  for (const auto& i : config["interventions"]) {
-    names += (names.empty() ? "" : ",") + i["name"].get<std::string>();
-  }
-  return s + " (" + names + ")";
 }
 
-/// Mean contacts per episode over the first tenth of the training's episodes.
-double EarlyContacts(const fs::path& episodes) {
-  std::ifstream in(episodes);
-  std::string line;
-  std::getline(in, line);
-  std::vector<double> contacts;
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (int i = 0; i < 6 && std::getline(row, cell, ','); ++i) {
+/// Per env: the threshold, then per setting the median over seeds (a run that never reached the
+/// threshold counts as +inf) and the ratio to its no-boundary setting.
+void PrintMedians(const Experiment& x, int width) {
+  for (const auto& env : x.Envs()) {
+    const Threshold& t = x.thresholds.at(env);
+    std::cout << '\n'
+              << env << ": threshold " << (t.value ? FormatDouble(*t.value) : "none") << " ("
+              << t.source << "); median steps to it over seeds:\n";
+    for (const SettingGroup* g : x.GroupsOf(env)) {
+      std::vector<double> walls, rates;
+      for (const auto* r : g->runs) {
+        walls.push_back(r->summary.wall_seconds);
+        rates.push_back(r->summary.steps_per_second);
+      }
+      std::cout << "  " << std::left << std::setw(width) << g->label
+                << TableNumber(g->steps.value, 0) << "  (" << g->reached << "/" << g->runs.size()
+                << " seeds reached it; median wall " << Round(Median(walls), 100) << " s, "
+                << Round(Median(rates), 1) << " env steps/s)";
+      if (g->has_ratio) {
+        std::cout << "  " << column::kRatio.heading << " " << WithInterval(g->ratio, 2, true);
+      }
+      if (!g->baseline) std::cout << "  " << g->verdict;
+      std::cout << '\n';
     }
-    contacts.push_back(std::stod(cell));
   }
-  const std::size_t n = std::max<std::size_t>(1, contacts.size() / 10);
-  double sum = 0;
-  for (std::size_t i = 0; i < std::min(n, contacts.size()); ++i) sum += contacts[i];
-  return contacts.empty() ? 0 : sum / std::min(n, contacts.size());
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
 
 int RunCompare(const std::vector<std::string>& args) {
   CommonOptions common;
-  std::vector<std::string> runs;
+  std::vector<std::string> runs, thresholds;
+  CompareOptions options;
   po::options_description desc("options");
-  desc.add_options()("run", po::value(&runs)->multitoken(), "run folders (positional)");
+  desc.add_options()("run", po::value(&runs)->multitoken(), "run folders (positional)")(
+      "threshold", po::value(&thresholds)->composing(),
+      "[ENV=]VALUE: the return that counts as solved, instead of the env's in summary.json")(
+      "mixed", po::bool_switch(&options.mixed),
+      "allow runs whose env, agent or training differ: each setting is compared with the "
+      "no-boundary runs of its own training");
   AddCommonOptions(desc, common);
   po::positional_options_description positional;
   positional.add("run", -1);
   po::variables_map vm;
-  if (Parse(args, desc, "usage: spotter compare RUN...", vm, &positional)) return 0;
-  if (runs.empty()) throw UsageError("no run folders given; usage: spotter compare RUN...");
-
-  std::vector<RunRow> rows;
-  for (const auto& run : runs) {
-    const json summary = Read(fs::path(run) / "summary.json");
-    const json config = Read(fs::path(run) / "config.json");
-    RunRow r;
-    r.path = run;
-    r.setting = Setting(config);
-    r.has_boundary = !config["boundary"].is_null();
-    r.seed = config["seed"];
-    if (!summary["steps_to_threshold"].is_null())
-      r.steps_to_threshold = summary["steps_to_threshold"];
-    r.final_eval =
-        summary["final_eval_return"].is_null() ? NAN : summary["final_eval_return"].get<double>();
-    r.threshold = summary["threshold"];
-    r.wall = summary["wall_seconds"];
-    r.rate = summary["steps_per_second"];
-    r.early_contacts = EarlyContacts(fs::path(run) / "episodes.csv");
-    rows.push_back(r);
+  if (Parse(args, desc, "usage: spotter compare RUN... [--threshold [ENV=]VALUE]... [--mixed]", vm,
+            &positional)) {
+    return 0;
   }
+  if (runs.empty()) throw UsageError("no run folders given; usage: spotter compare RUN...");
+  options.threshold = ParseThresholds(thresholds);
+  const Experiment x =
+      LoadRunExperiment(std::vector<std::filesystem::path>(runs.begin(), runs.end()), options);
 
   std::size_t width = 12;
-  for (const auto& r : rows) width = std::max(width, r.setting.size());
-  std::cout << std::left << std::setw(static_cast<int>(width) + 2) << "setting" << std::setw(6)
-            << "seed" << std::setw(18) << "steps to thresh." << std::setw(12) << "final eval"
-            << std::setw(10) << "wall s" << std::setw(14) << "env steps/s"
-            << "contacts/episode, first 10%\n";
-  for (const auto& r : rows) {
-    std::cout << std::left << std::setw(static_cast<int>(width) + 2) << r.setting << std::setw(6)
-              << r.seed << std::setw(18)
-              << (r.steps_to_threshold ? FormatDouble(*r.steps_to_threshold) : "not reached")
-              << std::setw(12) << FormatDouble(std::round(r.final_eval * 10) / 10) << std::setw(10)
-              << FormatDouble(std::round(r.wall * 100) / 100) << std::setw(14)
-              << FormatDouble(std::round(r.rate))
-              << FormatDouble(std::round(r.early_contacts * 100) / 100) << '\n';
-  }
-
-  // Per setting: the median over seeds, counting a run that never reached the threshold as
-  // not reached (the median is then reported only if more than half reached it).
-  std::map<std::string, std::vector<const RunRow*>> groups;
-  for (const auto& r : rows) groups[r.setting].push_back(&r);
-  std::optional<double> baseline;
-  if (auto it = groups.find("no boundary"); it != groups.end()) {
-    std::vector<double> v;
-    for (const auto* r : it->second) v.push_back(r->steps_to_threshold.value_or(INFINITY));
-    if (std::isfinite(Median(v))) baseline = Median(v);
-  }
-  std::cout << "\nmedian steps to the threshold (" << FormatDouble(rows[0].threshold)
-            << ") over seeds:\n";
-  for (const auto& [setting, group] : groups) {
-    std::vector<double> v, walls, rates;
-    int reached = 0;
-    for (const auto* r : group) {
-      v.push_back(r->steps_to_threshold.value_or(INFINITY));
-      reached += r->steps_to_threshold ? 1 : 0;
-      walls.push_back(r->wall);
-      rates.push_back(r->rate);
-    }
-    const double m = Median(v);
-    std::cout << "  " << std::left << std::setw(static_cast<int>(width) + 2) << setting
-              << (std::isfinite(m) ? FormatDouble(m) : std::string("not reached")) << "  ("
-              << reached << "/" << group.size() << " seeds reached it; median wall "
-              << FormatDouble(std::round(Median(walls) * 100) / 100) << " s, "
-              << FormatDouble(std::round(Median(rates))) << " env steps/s)";
-    if (baseline && std::isfinite(m) && setting != "no boundary") {
-      std::cout << "  ratio to no boundary " << FormatDouble(std::round(m / *baseline * 100) / 100);
-    }
-    std::cout << '\n';
-  }
+  for (const auto& g : x.groups) width = std::max(width, g.label.size());
+  PrintDiffering(x);
+  PrintRuns(x, static_cast<int>(width) + 2);
+  PrintMedians(x, static_cast<int>(width) + 2);
   return 0;
 }
 
