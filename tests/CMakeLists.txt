@@ -6,7 +6,8 @@ add_executable(unit_tests
   unit/params_test.cc
   unit/registry_test.cc
   unit/space_test.cc
-  unit/statistics_test.cc)
+  unit/statistics_test.cc
+  unit/experiment_test.cc)
 target_link_libraries(unit_tests PRIVATE spotter_core spotter_warnings GTest::gtest_main
                       GTest::gmock)
 target_compile_definitions(unit_tests PRIVATE SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")
