@@ -1,6 +1,7 @@
 add_library(spotter_core SHARED
   src/band_boundary.cc
   src/conformance.cc
+  src/experiment.cc
   src/guard.cc
   src/interfaces.cc
   src/io.cc
@@ -10,6 +11,7 @@ add_library(spotter_core SHARED
   src/run_folder.cc
   src/run_episode.cc
   src/space.cc
+  src/statistics.cc
   src/sweep_grid.cc
   src/trainer.cc)
 add_library(Spotter::core ALIAS spotter_core)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spotter/error.h"
+#include "spotter/experiment.h"
 #include "spotter/registry.h"
 #include "spotter/trainer.h"
 
@@ -51,6 +52,14 @@ PrefixedSettings SplitSettings(const std::vector<std::string>& sets,
 /// Trains until done or stopped (SIGINT and SIGTERM are stop requests) and prints the outcome:
 /// exit status 0, 128 + N after signal N, 3 after --stop-at-step.
 int RunTrainer(Trainer& trainer, const std::string& out, std::int64_t stop_at_step);
+
+/// `--threshold VALUE` and `--threshold ENV=VALUE` (repeatable). @throws UsageError.
+ThresholdChoice ParseThresholds(const std::vector<std::string>& texts);
+
+/// A number for a table: `digits` decimals, "–" for NaN, "not reached" for +inf.
+std::string TableNumber(double v, int digits);
+/// "VALUE [LOW, HIGH]" with TableNumber, or "–" when not `show` or NaN.
+std::string WithInterval(const Estimate& e, int digits, bool show);
 
 int RunList(const std::vector<std::string>& args);
 int RunDescribe(const std::vector<std::string>& args);
