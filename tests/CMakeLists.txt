@@ -85,7 +85,7 @@ set_tests_properties(sdk.out-of-tree PROPERTIES TIMEOUT 600)
 
 # Sweeps: the grid, names, shards and the report's statistics (no processes, no plugins).
 add_executable(sweep_tests unit/sweep_test.cc)
-target_link_libraries(sweep_tests PRIVATE spotter_sweep spotter_warnings GTest::gtest_main
+target_link_libraries(sweep_tests PRIVATE spotter_core spotter_warnings GTest::gtest_main
                       GTest::gmock)
 target_compile_definitions(sweep_tests PRIVATE SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sweep_tests TEST_PREFIX "sweep." DISCOVERY_MODE PRE_TEST)

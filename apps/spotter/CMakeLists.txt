@@ -1,12 +1,6 @@
-# The sweep grid, hashing, sharding and the report's statistics: a small library the tests link.
-add_library(spotter_sweep STATIC sweep.cc)
-target_include_directories(spotter_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spotter_sweep PUBLIC spotter_core Boost::program_options
-                      nlohmann_json::nlohmann_json yaml-cpp PRIVATE spotter_warnings)
-
 add_executable(spotter main.cc cli.cc cmd_list.cc cmd_describe.cc cmd_rollout.cc cmd_train.cc
   cmd_compare.cc cmd_check.cc cmd_sweep.cc cmd_report.cc)
-target_link_libraries(spotter PRIVATE spotter_core spotter_sweep spotter_warnings
+target_link_libraries(spotter PRIVATE spotter_core spotter_warnings
                       Boost::program_options nlohmann_json::nlohmann_json yaml-cpp)
 # MPI is optional: with it, `spotter sweep` under mpirun takes its slice from MPI_Comm_rank/size;
 # without it, from the launcher's variables (OMPI_COMM_WORLD_RANK/SIZE, PMI_RANK/SIZE). The project

@@ -14,6 +14,7 @@
 
 #include "spotter/error.h"
 #include "spotter/format.h"
+#include "spotter/statistics.h"
 
 namespace spotter::sweep {
 namespace {
@@ -98,15 +99,6 @@ std::string CanonicalText(const ResolvedConfig& config, std::optional<std::uint6
   for (const auto& [k, v] : config.sets) j["set"][k] = v;
   if (seed) j["seed"] = std::to_string(*seed);
   return j.dump();
-}
-
-std::uint64_t Fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
 }
 
 std::string ConfigId(const ResolvedConfig& config, std::optional<std::uint64_t> seed) {

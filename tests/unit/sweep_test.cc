@@ -1,5 +1,5 @@
-// The sweep's grid, names, slices and the report's statistics, without processes or plugins.
-#include "sweep.h"
+// The sweep's grid, names and slices, without processes or plugins (statistics: statistics_test).
+#include "spotter/sweep_grid.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,15 +10,15 @@
 
 #include "spotter/error.h"
 #include "spotter/run_config.h"
+#include "spotter/statistics.h"
 
 namespace {
 
 using namespace spotter::sweep;
 using UsageError = spotter::ParamError;
+using spotter::Fnv1a64;
 using spotter::NormalizeValue;
 using ::testing::HasSubstr;
-
-const double kInf = std::numeric_limits<double>::infinity();
 
 constexpr const char* kSmall = R"(
 env: cartpole
@@ -304,62 +304,6 @@ TEST(SweepGrid, BadFilesSayWhatIsWrong) {
   EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 1\nsweep:\n  seeds: 1\n  grid:\n"
                       "    - boundary.limit: [6, 6.0]\n"),
               HasSubstr("lists '6' twice"));
-}
-
-TEST(SweepStats, MedianCountsUnreachedAsInfinite) {
-  EXPECT_EQ(Median({3, 1, 2}), 2);
-  EXPECT_EQ(Median({4, 1, 3, 2}), 2.5);
-  EXPECT_EQ(Median({1, kInf, 2}), 2);
-  EXPECT_EQ(Median({1, kInf, kInf}), kInf);
-  EXPECT_EQ(Median({1, 2, kInf, kInf}), kInf);  // half never reached: not reached
-  EXPECT_TRUE(std::isnan(Median({})));
-}
-
-TEST(SweepStats, BootstrapIntervalsByHand) {
-  // One value: the interval is that value.
-  const Estimate one = BootstrapMedian({7}, 1);
-  EXPECT_EQ(one.value, 7);
-  EXPECT_EQ(one.low, 7);
-  EXPECT_EQ(one.high, 7);
-  // Two values a < b: resampled medians are a (p 1/4), (a+b)/2 (1/2), b (1/4); the 2.5% and
-  // 97.5% points are a and b.
-  const Estimate two = BootstrapMedian({10, 20}, 1);
-  EXPECT_EQ(two.value, 15);
-  EXPECT_EQ(two.low, 10);
-  EXPECT_EQ(two.high, 20);
-  // Same seed, same interval; a run that never reached makes the upper bound "not reached".
-  const Estimate a = BootstrapMedian({1000, 2000, 3000, 4000, kInf}, 42);
-  const Estimate b = BootstrapMedian({1000, 2000, 3000, 4000, kInf}, 42);
-  EXPECT_EQ(a.value, 3000);
-  EXPECT_EQ(a.low, b.low);
-  EXPECT_EQ(a.high, kInf);
-  EXPECT_EQ(a.low, 1000);
-  // Ratio: both groups constant -> exact ratio and a degenerate interval.
-  const Estimate r = BootstrapRatio({500, 500, 500}, {1000, 1000}, 3);
-  EXPECT_EQ(r.value, 0.5);
-  EXPECT_EQ(r.low, 0.5);
-  EXPECT_EQ(r.high, 0.5);
-  EXPECT_EQ(Ratio(kInf, 1000), kInf);
-  EXPECT_EQ(Ratio(1000, kInf), 0);
-  EXPECT_EQ(Ratio(kInf, kInf), 1);
-}
-
-TEST(SweepStats, RunMetricsByHand) {
-  // Eval at 1000, 2000, 3000, 4000 with returns 100, 300, 500, 400; threshold 475.
-  const std::vector<EvalPoint> eval = {{1000, 100}, {2000, 300}, {3000, 500}, {4000, 400}};
-  // Episodes end at these steps with these contacts; 10% of 4000 steps is 400.
-  const std::vector<EpisodePoint> episodes = {{100, 4},  {250, 2},  {400, 6}, {2000, 1},
-                                              {3700, 0}, {3900, 3}, {4000, 1}};
-  const RunMetrics m = ComputeRunMetrics(eval, episodes, 4000, 475);
-  ASSERT_TRUE(m.steps_to_threshold.has_value());
-  EXPECT_EQ(*m.steps_to_threshold, 3000);
-  // Trapezoids: (100+300)/2*1000 + (300+500)/2*1000 + (500+400)/2*1000 = 1050000 over 3000.
-  EXPECT_DOUBLE_EQ(m.auc, 350);
-  EXPECT_EQ(m.final_return, 400);
-  EXPECT_DOUBLE_EQ(m.contacts_early, 4);       // (4+2+6)/3
-  EXPECT_DOUBLE_EQ(m.contacts_late, 4.0 / 3);  // steps > 3600: (0+3+1)/3
-  const RunMetrics never = ComputeRunMetrics(eval, episodes, 4000, 501);
-  EXPECT_FALSE(never.steps_to_threshold.has_value());
 }
 
 }  // namespace

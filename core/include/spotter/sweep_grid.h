@@ -87,8 +87,6 @@ SPOTTER_API void SetSeeds(SweepFile& s, const std::string& text);
 /// The canonical serialization that is hashed: JSON with sorted keys, every value a string.
 SPOTTER_API std::string CanonicalText(const ResolvedConfig& config,
                                       std::optional<std::uint64_t> seed);
-/// 64-bit FNV-1a.
-SPOTTER_API std::uint64_t Fnv1a64(std::string_view bytes);
 /// 16 lowercase hex digits of Fnv1a64(CanonicalText(...)).
 SPOTTER_API std::string ConfigId(const ResolvedConfig& config, std::optional<std::uint64_t> seed);
 
