@@ -66,8 +66,14 @@ add_test(NAME style.clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/chec
 add_test(NAME style.function-size
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-function-size.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(style.function-size PROPERTIES TIMEOUT 900)
-# enabled once apps/ is split (the lead enables it)
-set_tests_properties(style.function-size PROPERTIES DISABLED TRUE)
+# One owner per fact: run-folder names only in RunFolder, no table of thresholds; and the check
+# fails on a fixture that breaks both rules.
+add_test(NAME style.run-folder-names
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-run-folder-names.sh)
+add_test(NAME style.run-folder-names.catches
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-run-folder-names.sh
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/style/run_folder_names.txt)
+set_tests_properties(style.run-folder-names.catches PROPERTIES WILL_FAIL TRUE)
 
 add_executable(train_tests integration/train_test.cc)
 target_link_libraries(train_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
@@ -76,6 +82,15 @@ target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotte
                            SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(train_tests spotter)
 gtest_discover_tests(train_tests TEST_PREFIX "train." DISCOVERY_MODE PRE_TEST)
+
+add_executable(run_folder_tests integration/run_folder_test.cc)
+target_link_libraries(run_folder_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(run_folder_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>"
+                           SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")
+add_dependencies(run_folder_tests spotter ${fixture_targets})
+gtest_discover_tests(run_folder_tests TEST_PREFIX "run-folder." DISCOVERY_MODE PRE_TEST)
 
 # The installed SDK and an out-of-tree plugin built against it.
 add_test(NAME sdk.out-of-tree

@@ -381,7 +381,7 @@ void Scheduler::StartRuns(int stop) {
       held_.push_back(i);
       continue;
     }
-    const bool resume = f.FindCheckpoint("latest").has_value();
+    const bool resume = f.FindCheckpoint(RunFolder::kLatest).has_value();
     std::vector<std::string> argv = {"spotter", "__sweep-run", f.dir().string(), shard_name_};
     argv.insert(argv.end(), plugin_args_.begin(), plugin_args_.end());
     const pid_t pid = Spawn(argv, child_env_, f.LogFile());
@@ -574,7 +574,7 @@ int RunSweepChild(const std::vector<std::string>& args) {
     folder.MarkDone(Host(), shard);  // finished, but stopped before its marker
     return 0;
   }
-  const bool resume = folder.FindCheckpoint("latest").has_value();
+  const bool resume = folder.FindCheckpoint(RunFolder::kLatest).has_value();
   folder.AppendAttempt(std::string(resume ? "resume" : "start") + " host " + Host() + " pid " +
                        std::to_string(::getpid()) + " shard " + shard);
   auto registry = LoadRegistry(common, std::cerr);

@@ -145,8 +145,9 @@ int RunTrainer(Trainer& trainer, const std::string& out, std::int64_t stop_at_st
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (!result.completed) {
-    std::cerr << "spotter train: stopped at step " << result.steps << "; checkpoint in '" << out
-              << "/checkpoints/latest'; continue with: spotter train --resume " << out << '\n';
+    std::cerr << "spotter train: stopped at step " << result.steps << "; checkpoint in '"
+              << RunFolder(out).CheckpointPath(RunFolder::kLatest).string()
+              << "'; continue with: spotter train --resume " << out << '\n';
     return g_stop.load() != 0 ? 128 + g_stop.load() : 3;
   }
   std::cout << "run " << out << ": " << result.steps << " steps, final evaluation return "

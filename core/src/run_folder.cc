@@ -321,7 +321,7 @@ void RunFolder::RequireRun() const {
 }
 bool RunFolder::HasSummary() const { return fs::exists(dir_ / kSummary); }
 bool RunFolder::IsDone() const { return fs::exists(dir_ / kDone); }
-bool RunFolder::IsFinished() const { return HasSummary() && FindCheckpoint("final").has_value(); }
+bool RunFolder::IsFinished() const { return HasSummary() && FindCheckpoint(kFinal).has_value(); }
 
 std::optional<fs::path> RunFolder::FindCheckpoint(const std::string& name) const {
   const fs::path dir = dir_ / kCheckpoints;
@@ -332,8 +332,12 @@ std::optional<fs::path> RunFolder::FindCheckpoint(const std::string& name) const
 }
 
 std::optional<fs::path> RunFolder::NewestCheckpoint() const {
-  if (auto f = FindCheckpoint("final")) return f;
-  return FindCheckpoint("latest");
+  if (auto f = FindCheckpoint(kFinal)) return f;
+  return FindCheckpoint(kLatest);
+}
+
+fs::path RunFolder::CheckpointPath(const std::string& name) const {
+  return dir_ / kCheckpoints / name;
 }
 
 void RunFolder::WriteConfig(const RunRecord& record) const {
@@ -354,8 +358,8 @@ RunRecord RunFolder::ReadConfig() const {
     throw Error("'" + file.string() + "' is not a Spotter run configuration: " + e.what());
   }
   if (r.format > kRunFormat || r.format < 1) {
-    throw Error("'" + file.string() + "' has run folder format " + std::to_string(r.format) +
-                "; this spotter reads formats 1 to " + std::to_string(kRunFormat));
+    throw ParamError("'" + file.string() + "' has run folder format " + std::to_string(r.format) +
+                     "; this spotter reads formats 1 to " + std::to_string(kRunFormat));
   }
   return r;
 }

@@ -449,7 +449,7 @@ std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
   s.Resolve();
   s.Build();
   s.ResetEnvs();
-  const auto latest = folder.FindCheckpoint("latest");
+  const auto latest = folder.FindCheckpoint(RunFolder::kLatest);
   if (!latest) {
     throw Error("run folder '" + out.string() + "' has no checkpoint to resume from");
   }
@@ -487,7 +487,7 @@ bool Trainer::Impl::Loop(const std::atomic<int>* stop, std::int64_t stop_at_step
     if ((stop != nullptr && stop->load() != 0) || (stop_at_step > 0 && st.step >= stop_at_step)) {
       return true;
     }
-    if (checkpoint_due && st.step < config.steps) Checkpoint("latest", wall());
+    if (checkpoint_due && st.step < config.steps) Checkpoint(RunFolder::kLatest, wall());
     bar.Tick(st.step, st.last_eval_mean);
   }
   return false;
@@ -509,11 +509,11 @@ TrainResult Trainer::Run(const std::atomic<int>* stop, std::ostream* progress,
     throw Error(e.AtStep(st.step));
   }
   if (stopped) {
-    s.Checkpoint("latest", wall());
+    s.Checkpoint(RunFolder::kLatest, wall());
   } else {
     const double w = wall();
-    s.Checkpoint("final", w);
-    s.Checkpoint("latest", w);
+    s.Checkpoint(RunFolder::kFinal, w);
+    s.Checkpoint(RunFolder::kLatest, w);
     s.WriteSummary(wall());
   }
   bar.Print(st.step, st.last_eval_mean, true);

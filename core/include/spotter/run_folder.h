@@ -144,6 +144,10 @@ SPOTTER_API std::optional<std::int64_t> StepsToThreshold(const std::vector<EvalR
 
 class SPOTTER_API RunFolder {
  public:
+  /// The two checkpoints: the newest (resume) and the end of training (eval, rollout).
+  static constexpr const char* kLatest = "latest";
+  static constexpr const char* kFinal = "final";
+
   explicit RunFolder(std::filesystem::path dir);
   const std::filesystem::path& dir() const { return dir_; }
 
@@ -158,6 +162,8 @@ class SPOTTER_API RunFolder {
   std::optional<std::filesystem::path> FindCheckpoint(const std::string& name) const;
   /// The final checkpoint, else the latest.
   std::optional<std::filesystem::path> NewestCheckpoint() const;
+  /// Where checkpoint `name` is (whether or not it is there yet), for messages.
+  std::filesystem::path CheckpointPath(const std::string& name) const;
 
   // ---- Whole files.
   void WriteConfig(const RunRecord& record) const;
