@@ -130,14 +130,16 @@ TEST(RunFolder, APluginFileThatMovedIsNamed) {
 TEST(RunFolder, APluginThatThrowsIsNamedWithItsCallAndStep) {
   const std::string plugin = "--plugin-path '" + (kFixtures / "throwing_check.so").string() + "'";
   const auto out = RunDir("throws");
-  const auto o = Spotter(Train(out, "--boundary fixture-throws " + plugin));
+  const auto o = Spotter(Train(out, "--boundary fixture-throws-in-check " + plugin));
   EXPECT_EQ(o.code, 1);
   EXPECT_EQ(Lines(o.err), 1) << o.err;
-  EXPECT_THAT(o.err,
-              HasSubstr("boundary 'fixture-throws' threw in Check at step 99: deliberate failure"));
+  EXPECT_THAT(
+      o.err,
+      HasSubstr(
+          "boundary 'fixture-throws-in-check' threw in Check at step 99: deliberate failure"));
   const auto plain = RunDir("throws_int");
   const auto p =
-      Spotter(Train(plain, "--boundary fixture-throws --set boundary.what=int " + plugin));
+      Spotter(Train(plain, "--boundary fixture-throws-in-check --set boundary.what=int " + plugin));
   EXPECT_EQ(p.code, 1);
   EXPECT_THAT(p.err, HasSubstr("threw in Check at step 99: an exception that is not a "
                                "std::exception"));
