@@ -188,7 +188,7 @@ class MpiSession {
 #endif
 
 Slice ChooseSlice(const std::string& shard_text, const MpiSession& mpi) {
-  if (!shard_text.empty()) return {sweep::ParseShard(shard_text), "--shard"};
+  if (!shard_text.empty()) return {sweep::ParseShard(shard_text, "--shard"), "--shard"};
   const auto slurm = sweep::SlurmShard([](const char* n) { return std::getenv(n); });
   const int k = mpi.size(), r = mpi.rank();
   if (slurm && k > 1) {
@@ -540,7 +540,7 @@ int RunSweep(const std::vector<std::string>& args) {
     throw UsageError("--jobs " + std::to_string(o.jobs) + " is out of range; allowed: 1 to 1024");
   }
   SweepFile sweep = sweep::LoadSweepFile(o.file);
-  if (vm.count("seeds")) sweep::SetSeeds(sweep, o.seeds_text);
+  if (vm.count("seeds")) sweep::SetSeeds(sweep, o.seeds_text, "--seeds");
   if (o.out.empty()) o.out = "sweeps/" + fs::path(o.file).stem().string();
   MpiSession mpi;
   const Slice slice = ChooseSlice(o.shard_text, mpi);

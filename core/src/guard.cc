@@ -34,7 +34,7 @@ GuardFactory::GuardFactory(const Registry& registry, const std::optional<PluginC
                            const Settings& intervention_settings) {
   if (!boundary) {
     SPOTTER_THROW_UNLESS(interventions.empty() && intervention_settings.empty(), ParamError,
-                         "interventions need a boundary (--boundary NAME)");
+                         "interventions need a boundary; name one");
     return;
   }
   boundary_ = &registry.Find(PluginKind::kBoundary, boundary->name);

@@ -320,7 +320,7 @@ SweepFile ParseSweepText(const std::string& text, const std::string& name) {
   return s;
 }
 
-void SetSeeds(SweepFile& s, const std::string& text) {
+void SetSeeds(SweepFile& s, const std::string& text, const std::string& who) {
   // A count is a YAML scalar, a comma list a YAML sequence: the file's own grammar.
   YAML::Node node;
   try {
@@ -328,10 +328,10 @@ void SetSeeds(SweepFile& s, const std::string& text) {
   } catch (const YAML::Exception&) {
     node = YAML::Node(text);
   }
-  s.seeds = ReadSeeds(node, "--seeds");
+  s.seeds = ReadSeeds(node, who);
 }
 
-Shard ParseShard(const std::string& text) {
+Shard ParseShard(const std::string& text, const std::string& who) {
   const auto slash = text.find('/');
   int i = -1, n = -1;
   bool ok = slash != std::string::npos;
@@ -342,7 +342,7 @@ Shard ParseShard(const std::string& text) {
          r2.ptr == text.data() + text.size() && n >= 1 && i >= 0 && i < n;
   }
   if (!ok) {
-    throw UsageError("--shard '" + text + "' is not allowed; give I/N with 0 <= I < N (e.g. 0/4)");
+    throw UsageError(who + " '" + text + "' is not allowed; give I/N with 0 <= I < N (e.g. 0/4)");
   }
   return Shard{i, n};
 }
@@ -367,13 +367,14 @@ std::optional<Shard> SlurmShard(const std::function<const char*(const char*)>& g
   const long count = number("SLURM_ARRAY_TASK_COUNT", -1);
   if (count < 1) {
     throw UsageError(
-        "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not; pass --shard I/N");
+        "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not; give the shard I/N");
   }
   const long index = (task - min) / step;
   if (task < min || (task - min) % step != 0 || index >= count) {
     throw UsageError("SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " is not one of the " +
-                     std::to_string(count) + " array tasks from SLURM_ARRAY_TASK_MIN=" +
-                     std::to_string(min) + "; submit with --array=0-(N-1), or pass --shard I/N");
+                     std::to_string(count) +
+                     " array tasks from SLURM_ARRAY_TASK_MIN=" + std::to_string(min) +
+                     "; submit with sbatch --array=0-(N-1), or give the shard I/N");
   }
   return Shard{static_cast<int>(index), static_cast<int>(count)};
 }

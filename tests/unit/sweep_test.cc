@@ -216,7 +216,7 @@ TEST(SweepSeeds, BadSeedsNameTheOptionAndWhatIsAllowed) {
   SweepFile s = LoadSweepFile(SPOTTER_SOURCE_DIR "/configs/paper/cartpole.yaml");
   for (const char* bad : {"0", "abc", "-3", "1,1", "[1", "2.5"}) {
     try {
-      SetSeeds(s, bad);
+      SetSeeds(s, bad, "--seeds");
       ADD_FAILURE() << bad << " was accepted";
     } catch (const UsageError& e) {
       EXPECT_THAT(e.what(), HasSubstr("--seeds")) << bad;

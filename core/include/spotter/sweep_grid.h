@@ -82,7 +82,7 @@ SPOTTER_API SweepFile ParseSweepText(const std::string& text, const std::string&
 /// Replaces the file's seeds with `text` (`spotter sweep --seeds`: a count N for seeds 1..N or a
 /// comma list such as "11,12,13") and enumerates the runs again. A run keeps its id whatever the
 /// seed list, so seeds added to a finished sweep run alone. @throws ParamError.
-SPOTTER_API void SetSeeds(SweepFile& s, const std::string& text);
+SPOTTER_API void SetSeeds(SweepFile& s, const std::string& text, const std::string& who = "seeds");
 
 /// The canonical serialization that is hashed: JSON with sorted keys, every value a string.
 SPOTTER_API std::string CanonicalText(const ResolvedConfig& config,
@@ -103,7 +103,7 @@ struct Shard {
   }
 };
 /// "I/N" with 0 <= I < N. @throws ParamError.
-SPOTTER_API Shard ParseShard(const std::string& text);
+SPOTTER_API Shard ParseShard(const std::string& text, const std::string& who = "shard");
 /// The Slurm array slice: SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of SLURM_ARRAY_TASK_COUNT,
 /// read through `getenv`. Nothing when not in an array job. @throws ParamError when the
 /// variables are inconsistent.
