@@ -140,7 +140,7 @@ int RunRollout(const std::vector<std::string>& args) {
   for (const auto& w : guard.warnings()) std::cerr << "spotter rollout: warning: " << w << '\n';
   const Space& obs_space = env->observation_space();
   const Space& act_space = env->action_space();
-  agent->Initialize({obs_space, act_space, DeriveSeed(o.seed, 1)});
+  agent->Initialize({obs_space, act_space, DeriveSeed(o.seed, kAgentSeedStream)});
 
   std::unique_ptr<AtomicFile> file;
   std::ostream* out = o.csv == "-" ? &std::cout : nullptr;

@@ -23,11 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Seed streams: every random source of a run derives from the run's seed by its own stream.
-constexpr std::uint64_t kAgentStream = 1;
-constexpr std::uint64_t kEvalStream = 2;
-constexpr std::uint64_t kEnvStream = 1000;
-
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -221,7 +216,7 @@ void Trainer::Impl::Build() {
   // A boundary and its interventions per training env; never on the evaluation env.
   for (int i = 0; i < num_envs; ++i) guards.push_back(&guard_factory->Make(*envs[i], env_who));
   agent->Initialize({envs[0]->observation_space(), envs[0]->action_space(),
-                     DeriveSeed(config.seed, kAgentStream), config.steps, config.threads});
+                     DeriveSeed(config.seed, kAgentSeedStream), config.steps, config.threads});
   state.running.assign(num_envs, EpisodeTotals{});
   state.next_eval = config.eval_every;
   state.next_checkpoint = config.checkpoint_every > 0 ? config.checkpoint_every : 0;
@@ -236,7 +231,7 @@ void Trainer::Impl::Build() {
 void Trainer::Impl::ResetEnvs() {
   obs.resize(FlatSize(envs[0]->observation_space()), num_envs);
   for (int i = 0; i < num_envs; ++i) {
-    envs[i]->Reset(DeriveSeed(config.seed, kEnvStream + i), first);
+    envs[i]->Reset(DeriveSeed(config.seed, kEnvSeedStream + i), first);
     obs.col(i) = first;
   }
 }
@@ -267,7 +262,7 @@ void Trainer::Impl::Evaluate() {
   const auto started = Clock::now();
   // Deterministic episodes without boundary, with the same seeds at every evaluation.
   EvalRow row = EvaluateEpisodes(*eval_env, env_who, *agent, agent_who,
-                                 DeriveSeed(config.seed, kEvalStream), config.eval_episodes);
+                                 DeriveSeed(config.seed, kEvalSeedStream), config.eval_episodes);
   row.step = state.step;
   tables.eval.push_back(RunFolder::Format(row));
   state.last_eval_mean = row.mean_return;
@@ -562,11 +557,11 @@ EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episo
   auto env = registry.Create<PluginKind::kEnv>(config.env.name, config.env.settings);
   auto agent = registry.Create<PluginKind::kAgent>(config.agent.name, config.agent.settings);
   agent->Initialize({env->observation_space(), env->action_space(),
-                     DeriveSeed(config.seed, kAgentStream), config.steps, config.threads});
+                     DeriveSeed(config.seed, kAgentSeedStream), config.steps, config.threads});
   agent->Load(RunFolder::AgentDir(*checkpoint));
   const EvalRow row = EvaluateEpisodes(*env, Who(PluginKind::kEnv, config.env.name), *agent,
                                        Who(PluginKind::kAgent, config.agent.name),
-                                       DeriveSeed(config.seed, kEvalStream), episodes);
+                                       DeriveSeed(config.seed, kEvalSeedStream), episodes);
   summary.mean_return = row.mean_return;
   summary.std_return = row.std_return;
   summary.mean_length = row.mean_length;

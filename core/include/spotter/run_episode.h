@@ -16,6 +16,13 @@
 
 namespace spotter {
 
+/// The seed streams of a run: every random source derives from the run's seed by its own stream
+/// (DeriveSeed in rng.h). The trainer, eval and rollout ask these, so an agent acting in a
+/// rollout draws as it would in a run of the same seed.
+inline constexpr std::uint64_t kAgentSeedStream = 1;
+inline constexpr std::uint64_t kEvalSeedStream = 2;
+inline constexpr std::uint64_t kEnvSeedStream = 1000;  ///< + the env instance's index.
+
 /// The running numbers of one episode. The trainer's side-by-side loop keeps one per env
 /// instance and adds each step to it too.
 struct EpisodeTotals {
