@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -36,6 +38,7 @@ constexpr const char* kEval = "eval.csv";
 constexpr const char* kUpdates = "updates.csv";
 constexpr const char* kCheckpoints = "checkpoints";
 constexpr const char* kTrainerState = "trainer.json";
+constexpr const char* kTrainerSum = "trainer.json.fnv";
 constexpr const char* kAgentDir = "agent";
 constexpr const char* kSweepInfo = "settings.json";
 constexpr const char* kRunSpec = "run.yaml";
@@ -235,6 +238,53 @@ EpisodeTotals TotalsFromJson(const json& j, const fs::path& file) {
   t.contacts = j[3];
   t.interventions = j[4];
   return t;
+}
+
+std::string TextHash(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+/// A checkpoint file against the checksum written beside it (absent in checkpoints written
+/// before checksums: those are validated field by field only).
+void VerifySum(const fs::path& file, const fs::path& sum) {
+  std::ifstream s(sum);
+  std::string want;
+  if (!(s >> want)) return;
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (TextHash(text.str()) != want) {
+    throw Error("'" + file.string() + "' does not match its checksum in '" + sum.string() +
+                "'; the checkpoint is damaged");
+  }
+}
+
+/// What a checkpoint's numbers must satisfy for the loop to go on from them.
+void CheckStateFields(const CheckpointState& s, const fs::path& file) {
+  std::string bad;
+  if (s.step < 0) bad = "step is negative";
+  if (s.next_eval < 0) bad = "next_eval is negative";
+  if (s.next_checkpoint < 0) bad = "next_checkpoint is negative";
+  if (s.episodes < 0 || s.updates < 0) bad = "a count is negative";
+  if (s.episode_rows < 0 || s.eval_rows < 0 || s.update_rows < 0) bad = "a row count is negative";
+  for (const auto& t : s.running) {
+    if (t.length < 0 || !std::isfinite(t.task_return) || !std::isfinite(t.training_return)) {
+      bad = "a running episode has a negative length or a non-finite return";
+    }
+  }
+  for (const auto& o : s.observations) {
+    for (double x : o) {
+      if (!std::isfinite(x)) bad = "an observation is not finite";
+    }
+  }
+  if (!bad.empty()) throw Error("'" + file.string() + "' is damaged: " + bad);
 }
 
 std::string Now() {
@@ -555,8 +605,11 @@ std::string RunFolder::Format(const UpdateRow& r) {
 
 void RunFolder::WriteTables(const Tables& t) const {
   WriteRows(dir_ / kEpisodes, kEpisodesHeader, t.episodes);
+  FaultPoint();
   WriteRows(dir_ / kEval, kEvalHeader, t.eval);
+  FaultPoint();
   WriteRows(dir_ / kUpdates, kUpdatesHeader, t.updates);
+  FaultPoint();
 }
 
 RunFolder::Tables RunFolder::ReadTables(const CheckpointState& s) const {
@@ -597,11 +650,17 @@ void RunFolder::WriteState(const fs::path& checkpoint, const CheckpointState& s)
   j["eval_seconds"] = s.eval_seconds;
   j["checkpoint_seconds"] = s.checkpoint_seconds;
   j["exact"] = s.exact;
-  WriteFileAtomic(checkpoint / kTrainerState, j.dump(1) + "\n");
+  j["env_state_hashes"] = s.env_state_hashes;
+  const std::string text = j.dump(1) + "\n";
+  WriteFileAtomic(checkpoint / kTrainerState, text);
+  FaultPoint();
+  WriteFileAtomic(checkpoint / kTrainerSum, TextHash(text) + "\n");
+  FaultPoint();
 }
 
 CheckpointState RunFolder::ReadState(const fs::path& checkpoint) {
   const fs::path file = checkpoint / kTrainerState;
+  VerifySum(file, checkpoint / kTrainerSum);
   const json j = ReadJson(file);
   CheckpointState s;
   try {
@@ -622,10 +681,35 @@ CheckpointState RunFolder::ReadState(const fs::path& checkpoint) {
     s.eval_seconds = j.value("eval_seconds", 0.0);
     s.checkpoint_seconds = j.value("checkpoint_seconds", 0.0);
     s.exact = j.value("exact", false);
+    s.env_state_hashes = j.value("env_state_hashes", std::vector<std::string>{});
   } catch (const json::exception& e) {
     throw Error("'" + file.string() + "' is not a Spotter trainer state: " + e.what());
   }
+  CheckStateFields(s, file);
   return s;
+}
+
+std::string RunFolder::ReadEnvState(const fs::path& checkpoint, const CheckpointState& s, int i) {
+  const fs::path file = EnvStateFile(checkpoint, i);
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream blob;
+  blob << in.rdbuf();
+  if (!in) throw Error("cannot read '" + file.string() + "'");
+  const std::string text = blob.str();
+  const auto k = static_cast<std::size_t>(i);
+  if (k < s.env_state_hashes.size() && TextHash(text) != s.env_state_hashes[k]) {
+    throw Error("'" + file.string() + "' does not match the checksum its checkpoint recorded (" +
+                s.env_state_hashes[k] + "); the checkpoint is damaged");
+  }
+  return text;
+}
+
+std::optional<fs::path> RunFolder::ResumePoint() const {
+  // The newer of the latest and the final checkpoint: a run stopped between writing the final
+  // one and the latest resumes from the final.
+  const auto latest = FindCheckpoint(kLatest), final = FindCheckpoint(kFinal);
+  if (!latest || !final) return latest ? latest : final;
+  return ReadState(*final).step > ReadState(*latest).step ? final : latest;
 }
 
 void RunFolder::CommitCheckpoint(const std::string& name) const {
@@ -635,8 +719,21 @@ void RunFolder::CommitCheckpoint(const std::string& name) const {
   const fs::path old = dir / ("." + name + ".old");
   fs::remove_all(old);
   if (fs::exists(where)) fs::rename(where, old);
+  FaultPoint();
   fs::rename(tmp, where);
+  FaultPoint();
   fs::remove_all(old);
+}
+
+void RunFolder::FaultPoint() {
+  // A test hook: SPOTTER_FAULT_KILL_AT_WRITE=N kills this process with SIGKILL at the Nth write
+  // point of the run folder, as an OOM kill or a lost node would.
+  static const long at = [] {
+    const char* v = std::getenv("SPOTTER_FAULT_KILL_AT_WRITE");
+    return v != nullptr ? std::atol(v) : 0L;
+  }();
+  static long count = 0;
+  if (at > 0 && ++count == at) std::raise(SIGKILL);
 }
 
 void RunFolder::MarkDone(const std::string& host, const std::string& shard) const {

@@ -40,6 +40,32 @@ std::string ClockText(double seconds) {
   return out.str();
 }
 
+/// What an env handed back, checked on every step (cheap next to the step itself): the
+/// observation's size, and no NaN or infinity in it or in the reward.
+void CheckStep(const std::string& who, const char* call, const Eigen::VectorXd& observation,
+               double reward, Eigen::Index size) {
+  if (observation.size() != size) {
+    throw PluginCallError(who, call,
+                          "returned an observation of size " + std::to_string(observation.size()) +
+                              "; its observation space has " + std::to_string(size));
+  }
+  if (!observation.allFinite() || !std::isfinite(reward)) {
+    throw PluginCallError(who, call, "returned a NaN or infinite observation or reward");
+  }
+}
+
+/// One action per env instance, each of the action space's size and finite.
+void CheckActions(const std::string& who, const Eigen::MatrixXd& actions, Eigen::Index size,
+                  int columns) {
+  if (actions.rows() != size || actions.cols() != columns) {
+    throw PluginCallError(who, "Act",
+                          "returned " + std::to_string(actions.rows()) + " x " +
+                              std::to_string(actions.cols()) + " actions; expected " +
+                              std::to_string(size) + " x " + std::to_string(columns));
+  }
+  if (!actions.allFinite()) throw PluginCallError(who, "Act", "returned a NaN or infinite action");
+}
+
 /// `episodes` deterministic episodes of `agent` on `env`, episode e reset with seed
 /// DeriveSeed(eval_seed, e): every evaluation of a run sees the same starts.
 EvalRow EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
@@ -47,8 +73,12 @@ EvalRow EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
   std::vector<double> returns;
   double length_sum = 0;
   const Actor act = AgentActor(agent, true);
+  const Eigen::Index obs_size = FlatSize(env.observation_space());
+  const Eigen::Index act_size = FlatSize(env.action_space());
   const Actor guarded_act = [&](const Eigen::VectorXd& o, Eigen::VectorXd& a) {
+    CheckStep(env_who, "Reset or Step", o, 0.0, obs_size);
     CallPlugin(agent_who, "Act", [&] { act(o, a); });
+    CheckActions(agent_who, a, act_size, 1);
   };
   for (int e = 0; e < episodes; ++e) {
     // Without a guard RunEpisode steps the env itself; name it in what it throws.
@@ -159,6 +189,7 @@ struct Trainer::Impl {
   PluginPtr<Env> eval_env;
   std::vector<Guard*> guards;  // owned by guard_factory
   int num_envs = 1;
+  Eigen::Index act_dim = 0;
   double threshold = 0.0;
   std::vector<std::string> warnings;
 
@@ -221,6 +252,7 @@ void Trainer::Impl::Build() {
   state.next_eval = config.eval_every;
   state.next_checkpoint = config.checkpoint_every > 0 ? config.checkpoint_every : 0;
   const Eigen::Index n = FlatSize(envs[0]->observation_space());
+  act_dim = FlatSize(envs[0]->action_space());
   next_obs.resize(n, num_envs);
   after.resize(n, num_envs);
   rewards.resize(num_envs);
@@ -231,7 +263,9 @@ void Trainer::Impl::Build() {
 void Trainer::Impl::ResetEnvs() {
   obs.resize(FlatSize(envs[0]->observation_space()), num_envs);
   for (int i = 0; i < num_envs; ++i) {
-    envs[i]->Reset(DeriveSeed(config.seed, kEnvSeedStream + i), first);
+    CallPlugin(env_who, "Reset",
+               [&] { envs[i]->Reset(DeriveSeed(config.seed, kEnvSeedStream + i), first); });
+    CheckStep(env_who, "Reset", first, 0.0, obs.rows());
     obs.col(i) = first;
   }
 }
@@ -278,16 +312,20 @@ void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   // Written beside its final place, then swapped in: a checkpoint is whole or absent.
   const fs::path tmp = folder.BeginCheckpoint(name);
   agent->Save(RunFolder::AgentDir(tmp));
+  RunFolder::FaultPoint();
   bool exact = true;
   std::string blob;
+  CheckpointState s = state;
+  s.env_state_hashes.clear();
   for (int i = 0; i < num_envs; ++i) {
     if (envs[i]->SaveState(blob)) {
       WriteFileAtomic(RunFolder::EnvStateFile(tmp, i), blob);
+      s.env_state_hashes.push_back(FileHash(RunFolder::EnvStateFile(tmp, i)));
+      RunFolder::FaultPoint();
     } else {
       exact = false;
     }
   }
-  CheckpointState s = state;
   s.episode_rows = static_cast<std::int64_t>(tables.episodes.size());
   s.eval_rows = static_cast<std::int64_t>(tables.eval.size());
   s.update_rows = static_cast<std::int64_t>(tables.updates.size());
@@ -298,8 +336,10 @@ void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   s.wall_seconds = wall_seconds;
   s.exact = exact;
   RunFolder::WriteState(tmp, s);
-  folder.CommitCheckpoint(name);
+  // The tables first, then the swap: at every instant the tables hold at least the rows of
+  // every checkpoint on disk, and a resume reads only the rows its checkpoint recorded.
   folder.WriteTables(tables);
+  folder.CommitCheckpoint(name);
   state.checkpoint_seconds += Since(started);
 }
 
@@ -312,17 +352,21 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
     SPOTTER_THROW_UNLESS(s.observations.size() == static_cast<std::size_t>(num_envs), Error,
                          "checkpoint '" + where.string() + "' lacks an observation per env");
     for (int i = 0; i < num_envs; ++i) {
-      std::ifstream in(RunFolder::EnvStateFile(where, i), std::ios::binary);
-      std::stringstream blob;
-      blob << in.rdbuf();
-      if (!in) throw Error("cannot read '" + RunFolder::EnvStateFile(where, i).string() + "'");
-      envs[i]->LoadState(blob.str());
+      const std::string blob = RunFolder::ReadEnvState(where, s, i);
+      CallPlugin(env_who, "LoadState", [&] { envs[i]->LoadState(blob); });
       const auto& col = s.observations[static_cast<std::size_t>(i)];
       SPOTTER_THROW_UNLESS(static_cast<Eigen::Index>(col.size()) == obs.rows(), Error,
                            "checkpoint '" + where.string() + "': observation " + std::to_string(i) +
                                " has the wrong size");
       obs.col(i) = Eigen::Map<const Eigen::VectorXd>(col.data(), obs.rows());
     }
+  }
+  // The loop's schedule must lie where the configuration puts it: a damaged next_eval would
+  // otherwise spin the loop for ever.
+  if (s.next_eval < s.step - config.eval_every || s.next_eval > s.step + config.eval_every) {
+    throw Error("checkpoint '" + where.string() + "' is damaged: next_eval " +
+                std::to_string(s.next_eval) + " is not within eval-every of step " +
+                std::to_string(s.step));
   }
   state = s;
   tables = folder.ReadTables(s);
@@ -366,11 +410,13 @@ void Trainer::Impl::RecordEpisode(int i, std::int64_t end_step) {
 void Trainer::Impl::StepAll() {
   // 1. The agent proposes one action per env instance.
   CallPlugin(agent_who, "Act", [&] { agent->Act(obs, false, actions); });
+  CheckActions(agent_who, actions, act_dim, num_envs);
   // 2. Each guard checks, intervenes and steps; finished episodes are recorded and reset.
   for (int i = 0; i < num_envs; ++i) {
     proposed = actions.col(i);
     Guard& guard = *guards[i];
     guard.Step(proposed, result);
+    CheckStep(env_who, "Step", result.observation, result.reward, obs.rows());
     const GuardRecord& rec = guard.record();
     next_obs.col(i) = result.observation;
     rewards[i] = result.reward + rec.penalty;
@@ -380,6 +426,7 @@ void Trainer::Impl::StepAll() {
     if (result.terminated || result.truncated) {
       RecordEpisode(i, state.step + i + 1);
       CallPlugin(env_who, "Reset", [&] { envs[i]->Reset(std::nullopt, first); });
+      CheckStep(env_who, "Reset", first, 0.0, obs.rows());
       after.col(i) = first;
     } else {
       after.col(i) = result.observation;
@@ -444,11 +491,14 @@ std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
   s.Resolve();
   s.Build();
   s.ResetEnvs();
-  const auto latest = folder.FindCheckpoint(RunFolder::kLatest);
-  if (!latest) {
-    throw Error("run folder '" + out.string() + "' has no checkpoint to resume from");
+  if (const auto from = folder.ResumePoint()) {
+    s.LoadCheckpoint(*from);
+  } else {
+    // Stopped before its first checkpoint: nothing was kept, so it starts again from step 0 (the
+    // same numbers as a fresh run); the tables are rewritten at its first checkpoint.
+    s.warnings.push_back("run folder '" + out.string() +
+                         "' has no checkpoint yet: the run starts again from step 0");
   }
-  s.LoadCheckpoint(*latest);
   if (steps) s.WriteConfig();
   return t;
 }

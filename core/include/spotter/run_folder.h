@@ -123,7 +123,8 @@ struct CheckpointState {
   std::vector<EpisodeTotals> running;             ///< Per env instance.
   std::vector<std::vector<double>> observations;  ///< Per env instance; empty when not exact.
   double wall_seconds = 0, eval_seconds = 0, checkpoint_seconds = 0;
-  bool exact = true;  ///< Every env saved its state.
+  bool exact = true;                          ///< Every env saved its state.
+  std::vector<std::string> env_state_hashes;  ///< Per env state file; empty in old checkpoints.
 };
 
 /// settings.json: a sweep run's place in its sweep.
@@ -197,9 +198,21 @@ class SPOTTER_API RunFolder {
   std::filesystem::path BeginCheckpoint(const std::string& name) const;  ///< The staging folder.
   static std::filesystem::path AgentDir(const std::filesystem::path& checkpoint);
   static std::filesystem::path EnvStateFile(const std::filesystem::path& checkpoint, int i);
+  /// trainer.json and its checksum.
   static void WriteState(const std::filesystem::path& checkpoint, const CheckpointState& state);
+  /// @throws Error naming the file if it is damaged: its checksum, or a field out of range.
   static CheckpointState ReadState(const std::filesystem::path& checkpoint);
+  /// Env instance i's state blob, checked against the hash `state` recorded.
+  static std::string ReadEnvState(const std::filesystem::path& checkpoint,
+                                  const CheckpointState& state, int i);
+  /// The checkpoint swap. Tables are written before it (WriteTables), so at every instant the
+  /// tables hold at least the rows every checkpoint on disk recorded; resume reads only those.
   void CommitCheckpoint(const std::string& name) const;
+  /// The checkpoint to resume from: the newer of latest and final (by step).
+  std::optional<std::filesystem::path> ResumePoint() const;
+  /// A test hook at each write of a checkpoint: SPOTTER_FAULT_KILL_AT_WRITE=N sends SIGKILL to
+  /// this process at the Nth one.
+  static void FaultPoint();
 
   // ---- The sweep's files.
   void MarkDone(const std::string& host, const std::string& shard) const;
