@@ -83,6 +83,15 @@ target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotte
 add_dependencies(train_tests spotter)
 gtest_discover_tests(train_tests TEST_PREFIX "train." DISCOVERY_MODE PRE_TEST)
 
+# Faults: SIGKILL at every checkpoint write, a full disk, damaged files, a crashing plugin.
+add_executable(fault_tests integration/fault_test.cc)
+target_link_libraries(fault_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock)
+target_compile_definitions(fault_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>"
+                           SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")
+add_dependencies(fault_tests spotter ${fixture_targets})
+gtest_discover_tests(fault_tests TEST_PREFIX "fault." DISCOVERY_MODE PRE_TEST)
+
 add_executable(run_folder_tests integration/run_folder_test.cc)
 target_link_libraries(run_folder_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
                       nlohmann_json::nlohmann_json)

@@ -1,5 +1,9 @@
 // spotter: the command line. One function per command (list, describe, rollout); every error a
 // user can cause ends as one line on stderr and exit status 2.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -24,6 +28,31 @@ commands:
 spotter COMMAND --help shows the options of a command.
 plugins are searched in the built-in folder, then SPOTTER_PLUGIN_PATH, then --plugin-path.)";
 
+/// A crash (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) says which plugin call was under way, then
+/// ends the process by the same signal. Only async-signal-safe calls.
+void OnCrash(int signal) {
+  auto put = [](const char* text) {
+    if (text != nullptr && ::write(STDERR_FILENO, text, std::strlen(text)) < 0) return;
+  };
+  const spotter::PluginCallSite site = spotter::CurrentPluginCall();
+  put("spotter: crashed with ");
+  put(strsignal(signal));
+  if (site.who != nullptr) {
+    put(" in ");
+    put(site.who);
+    put(" (");
+    put(site.call);
+    put(")");
+  }
+  put("\n");
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
+void InstallCrashReport() {
+  for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(s, OnCrash);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -37,6 +66,7 @@ int main(int argc, char** argv) {
     std::cout << "spotter " << spotter::kSdkVersion << " (ABI " << spotter::kAbiVersion << ")\n";
     return 0;
   }
+  InstallCrashReport();
   const std::string command = words[0];
   const std::vector<std::string> args(words.begin() + 1, words.end());
   try {
@@ -68,6 +98,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "spotter " << command << ": " << e.what() << '\n';
+    return 1;
+  } catch (...) {
+    std::cerr << "spotter " << command << ": an exception that is not a std::exception\n";
     return 1;
   }
 }

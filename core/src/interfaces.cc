@@ -19,6 +19,10 @@ PluginCallError::PluginCallError(const std::string& who, const std::string& call
                                  const std::string& what)
     : Error(who + " threw in " + call + ": " + what), who_(who), call_(call), what_(what) {}
 PluginCallError::~PluginCallError() = default;
+PluginCallSite& CurrentPluginCall() {
+  static PluginCallSite site;
+  return site;
+}
 std::string PluginCallError::AtStep(long long step) const {
   return who_ + " threw in " + call_ + " at step " + std::to_string(step) + ": " + what_;
 }

@@ -618,10 +618,14 @@ RunFolder::Tables RunFolder::ReadTables(const CheckpointState& s) const {
 }
 
 fs::path RunFolder::BeginCheckpoint(const std::string& name) const {
-  const fs::path tmp = dir_ / kCheckpoints / ("." + name + ".tmp");
+  const fs::path tmp = StagingPath(name);
   fs::remove_all(tmp);
   fs::create_directories(tmp / kAgentDir);
   return tmp;
+}
+
+fs::path RunFolder::StagingPath(const std::string& name) const {
+  return dir_ / kCheckpoints / ("." + name + ".tmp");
 }
 
 fs::path RunFolder::AgentDir(const fs::path& checkpoint) { return checkpoint / kAgentDir; }
@@ -651,6 +655,7 @@ void RunFolder::WriteState(const fs::path& checkpoint, const CheckpointState& s)
   j["checkpoint_seconds"] = s.checkpoint_seconds;
   j["exact"] = s.exact;
   j["env_state_hashes"] = s.env_state_hashes;
+  j["eval_pending"] = s.eval_pending;
   const std::string text = j.dump(1) + "\n";
   WriteFileAtomic(checkpoint / kTrainerState, text);
   FaultPoint();
@@ -682,6 +687,7 @@ CheckpointState RunFolder::ReadState(const fs::path& checkpoint) {
     s.checkpoint_seconds = j.value("checkpoint_seconds", 0.0);
     s.exact = j.value("exact", false);
     s.env_state_hashes = j.value("env_state_hashes", std::vector<std::string>{});
+    s.eval_pending = j.value("eval_pending", false);
   } catch (const json::exception& e) {
     throw Error("'" + file.string() + "' is not a Spotter trainer state: " + e.what());
   }

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -68,8 +70,11 @@ void CheckActions(const std::string& who, const Eigen::MatrixXd& actions, Eigen:
 
 /// `episodes` deterministic episodes of `agent` on `env`, episode e reset with seed
 /// DeriveSeed(eval_seed, e): every evaluation of a run sees the same starts.
-EvalRow EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
-                         const std::string& agent_who, std::uint64_t eval_seed, int episodes) {
+/// Nothing when `*stop` turns non-zero between episodes (a long evaluation gives way to a stop
+/// request; the run evaluates again from the first episode when it resumes).
+std::optional<EvalRow> EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
+                                        const std::string& agent_who, std::uint64_t eval_seed,
+                                        int episodes, const std::atomic<int>* stop = nullptr) {
   std::vector<double> returns;
   double length_sum = 0;
   const Actor act = AgentActor(agent, true);
@@ -80,7 +85,15 @@ EvalRow EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
     CallPlugin(agent_who, "Act", [&] { act(o, a); });
     CheckActions(agent_who, a, act_size, 1);
   };
+  // A test hook: SPOTTER_FAULT_STOP_IN_EVAL=K raises SIGTERM before evaluation episode K, as a
+  // user's Ctrl-C during a long evaluation would.
+  static const long stop_at_episode = [] {
+    const char* v = std::getenv("SPOTTER_FAULT_STOP_IN_EVAL");
+    return v != nullptr ? std::atol(v) : -1L;
+  }();
   for (int e = 0; e < episodes; ++e) {
+    if (e == stop_at_episode && stop != nullptr) std::raise(SIGTERM);
+    if (stop != nullptr && stop->load() != 0) return std::nullopt;
     // Without a guard RunEpisode steps the env itself; name it in what it throws.
     const EpisodeTotals t = CallPlugin(env_who, "Reset or Step", [&] {
       return RunEpisode(env, nullptr, DeriveSeed(eval_seed, e), guarded_act);
@@ -192,6 +205,7 @@ struct Trainer::Impl {
   Eigen::Index act_dim = 0;
   double threshold = 0.0;
   std::vector<std::string> warnings;
+  bool agent_staged = false;  ///< The latest checkpoint's staging folder holds the agent already.
 
   // The loop's state (all of it goes into a checkpoint).
   CheckpointState state;
@@ -208,7 +222,8 @@ struct Trainer::Impl {
   void Build();
   void ResetEnvs();
   void WriteConfig() const;
-  void Evaluate();
+  /// False when a stop request cut it short (state.eval_pending then says so).
+  bool Evaluate(const std::atomic<int>* stop = nullptr);
   void Checkpoint(const std::string& name, double wall_seconds);
   void LoadCheckpoint(const fs::path& where);
   void WriteSummary(double wall) const;
@@ -292,11 +307,23 @@ void Trainer::Impl::WriteConfig() const {
   folder.WriteConfig(r);
 }
 
-void Trainer::Impl::Evaluate() {
+bool Trainer::Impl::Evaluate(const std::atomic<int>* stop) {
   const auto started = Clock::now();
+  // The agent as it is now, staged for the checkpoint a stop during this evaluation writes: the
+  // evaluation runs again in full on resume, so it must find the agent as it was before it.
+  if (stop != nullptr) {
+    agent->Save(RunFolder::AgentDir(folder.BeginCheckpoint(RunFolder::kLatest)));
+    agent_staged = true;
+  }
   // Deterministic episodes without boundary, with the same seeds at every evaluation.
-  EvalRow row = EvaluateEpisodes(*eval_env, env_who, *agent, agent_who,
-                                 DeriveSeed(config.seed, kEvalSeedStream), config.eval_episodes);
+  std::optional<EvalRow> done =
+      EvaluateEpisodes(*eval_env, env_who, *agent, agent_who,
+                       DeriveSeed(config.seed, kEvalSeedStream), config.eval_episodes, stop);
+  state.eval_seconds += Since(started);
+  state.eval_pending = !done;
+  if (!done) return false;
+  agent_staged = false;  // the evaluation is whole: the staged agent is not needed
+  EvalRow& row = *done;
   row.step = state.step;
   tables.eval.push_back(RunFolder::Format(row));
   state.last_eval_mean = row.mean_return;
@@ -304,14 +331,18 @@ void Trainer::Impl::Evaluate() {
   if (!state.steps_to_threshold && row.mean_return >= threshold) {
     state.steps_to_threshold = state.step;
   }
-  state.eval_seconds += Since(started);
+  return true;
 }
 
 void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   const auto started = Clock::now();
   // Written beside its final place, then swapped in: a checkpoint is whole or absent.
-  const fs::path tmp = folder.BeginCheckpoint(name);
-  agent->Save(RunFolder::AgentDir(tmp));
+  // After a stop during an evaluation the agent as it was before that evaluation is already
+  // staged (an evaluation may draw from the agent's random state).
+  const bool staged = agent_staged && name == RunFolder::kLatest;
+  agent_staged = false;
+  const fs::path tmp = staged ? folder.StagingPath(name) : folder.BeginCheckpoint(name);
+  if (!staged) agent->Save(RunFolder::AgentDir(tmp));
   RunFolder::FaultPoint();
   bool exact = true;
   std::string blob;
@@ -517,12 +548,15 @@ std::vector<std::string> Trainer::warnings() const {
 bool Trainer::Impl::Loop(const std::atomic<int>* stop, std::int64_t stop_at_step,
                          const std::function<double()>& wall, Progress& bar) {
   CheckpointState& st = state;
-  while (st.step < config.steps) {
-    StepAll();
+  // A run stopped during an evaluation resumes with that evaluation, before its next step.
+  bool step_first = !st.eval_pending;
+  while (!step_first || st.step < config.steps) {
+    if (step_first) StepAll();
+    step_first = true;
     // Evaluation, checkpoints, progress and stop requests.
     bool evaluated = false;
     if (st.step >= st.next_eval) {
-      Evaluate();
+      if (!Evaluate(stop)) return true;
       evaluated = true;
       while (st.next_eval <= st.step) st.next_eval += config.eval_every;
     }
@@ -549,7 +583,7 @@ TrainResult Trainer::Run(const std::atomic<int>* stop, std::ostream* progress,
   try {
     stopped = s.Loop(stop, stop_at_step, wall, bar);
     // A final evaluation unless the last one was at this very step.
-    if (!stopped && st.last_eval_step != st.step) s.Evaluate();
+    if (!stopped && st.last_eval_step != st.step) stopped = !s.Evaluate(stop);
   } catch (const PluginCallError& e) {
     throw Error(e.AtStep(st.step));
   }
@@ -609,9 +643,9 @@ EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episo
   agent->Initialize({env->observation_space(), env->action_space(),
                      DeriveSeed(config.seed, kAgentSeedStream), config.steps, config.threads});
   agent->Load(RunFolder::AgentDir(*checkpoint));
-  const EvalRow row = EvaluateEpisodes(*env, Who(PluginKind::kEnv, config.env.name), *agent,
-                                       Who(PluginKind::kAgent, config.agent.name),
-                                       DeriveSeed(config.seed, kEvalSeedStream), episodes);
+  const EvalRow row = *EvaluateEpisodes(*env, Who(PluginKind::kEnv, config.env.name), *agent,
+                                        Who(PluginKind::kAgent, config.agent.name),
+                                        DeriveSeed(config.seed, kEvalSeedStream), episodes);
   summary.mean_return = row.mean_return;
   summary.std_return = row.std_return;
   summary.mean_length = row.mean_length;

@@ -58,9 +58,33 @@ class SPOTTER_API PluginCallError : public Error {
   std::string who_, call_, what_;
 };
 
+/// The plugin call under way, for a crash report (a signal handler reads it).
+struct PluginCallSite {
+  const char* who = nullptr;
+  const char* call = nullptr;
+};
+SPOTTER_API PluginCallSite& CurrentPluginCall();
+
+/// Marks `who`'s `call` as the one under way while it lives.
+class PluginCallScope {
+ public:
+  PluginCallScope(const std::string& who, const char* call)
+      : site_(CurrentPluginCall()), saved_(site_) {
+    site_ = {who.c_str(), call};
+  }
+  ~PluginCallScope() { site_ = saved_; }
+  PluginCallScope(const PluginCallScope&) = delete;
+  PluginCallScope& operator=(const PluginCallScope&) = delete;
+
+ private:
+  PluginCallSite& site_;
+  PluginCallSite saved_;
+};
+
 /// Calls `f`, turning anything it throws into a PluginCallError naming `who` and `call`.
 template <class F>
 decltype(auto) CallPlugin(const std::string& who, const char* call, F&& f) {
+  const PluginCallScope scope(who, call);
   try {
     return f();
   } catch (const PluginCallError&) {
