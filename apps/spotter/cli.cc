@@ -80,7 +80,8 @@ std::unique_ptr<Registry> LoadRegistry(const CommonOptions& common, std::ostream
   auto registry = std::make_unique<Registry>();
   registry->AddDefaultLocations();
   for (const auto& path : common.plugin_paths) {
-    if (std::filesystem::is_directory(path)) {
+    std::error_code ec;  // a symlink loop is AddFile's to report
+    if (std::filesystem::is_directory(path, ec)) {
       registry->AddFolder(path);
     } else {
       registry->AddFile(path);

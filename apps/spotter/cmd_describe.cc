@@ -110,6 +110,7 @@ std::vector<const PluginEntry*> FindMatches(const Registry& registry, const std:
     throw PluginError("no plugin named '" + name +
                       "'; available: " + (available.empty() ? "(none)" : available));
   }
+  for (auto& m : matches) m = &registry.Load(*m);  // only the plugins described are loaded
   return matches;
 }
 

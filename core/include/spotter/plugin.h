@@ -8,14 +8,15 @@
 //     };
 //     SPOTTER_PLUGIN(RingAngle, kBoundary, "ring-angle", "1.0.0", "Symmetric ring around an angle")
 //
-// The macro exports two symbols in the library's "spotter" section: `spotter_abi`, a
-// plain-data AbiStamp the host checks first, and `spotter_plugin_info`, a function returning the
-// PluginInfo (kind, name, version, summary, schema, factory). The host validates parameters
+// The macro puts two plain-data symbols in the library's "spotter" section, which the host reads
+// from the file without loading it: `spotter_abi`, the AbiStamp it checks first, and
+// `spotter_meta`, the kind, name, version and summary `spotter list` prints. It also exports
+// `spotter_plugin_info`, a function returning the PluginInfo (kind, name, version, summary,
+// schema, factory), called once the library is loaded. The host validates parameters
 // against the schema before it calls the factory, so a constructor sees only values of the
 // declared type and range and checks only rules across parameters.
 #pragma once
 
-#include <boost/dll/alias.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -89,32 +90,39 @@ void Destroy(void* object) {
 
 }  // namespace spotter
 
+/// Places a definition in the library's "spotter" ELF section, exported, kept even if unused.
+#define SPOTTER_SECTION_DATA \
+  __attribute__((section("spotter"), used, visibility("default"), aligned(8)))
+
 /// Registers `Class` as the plugin of this library. `Kind` is one of kEnv, kAgent, kBoundary,
 /// kIntervention; `Name`, `Version` and `Summary` are string literals.
-#define SPOTTER_PLUGIN(Class, Kind, Name, Version, Summary)                                        \
-  static_assert(                                                                                   \
-      std::is_base_of_v<::spotter::KindInterface<::spotter::PluginKind::Kind>::type, Class>,       \
-      "SPOTTER_PLUGIN: " #Class " must derive from the interface of kind " #Kind);                 \
-  static_assert(std::is_constructible_v<Class, const ::spotter::ParamValues&>,                     \
-                "SPOTTER_PLUGIN: " #Class " needs a constructor taking const ParamValues&");       \
-  static_assert(std::is_same_v<decltype(&Class::Schema), ::spotter::ParamSchema (*)()>,            \
-                "SPOTTER_PLUGIN: " #Class " needs 'static spotter::ParamSchema Schema()'");        \
-  namespace spotter_plugin_detail {                                                                \
-  const ::spotter::AbiStamp spotter_stamp = {::spotter::kAbiVersion,                               \
-                                             sizeof(::spotter::PluginInfo),                        \
-                                             alignof(::spotter::PluginInfo), SPOTTER_SDK_VERSION}; \
-  const ::spotter::PluginInfo* spotter_info() {                                                    \
-    static const ::spotter::PluginInfo info = {                                                    \
-        ::spotter::PluginKind::Kind,                                                               \
-        Name,                                                                                      \
-        Version,                                                                                   \
-        Summary,                                                                                   \
-        SPOTTER_SDK_VERSION,                                                                       \
-        &Class::Schema,                                                                            \
-        &::spotter::plugin_detail::Create<Class, ::spotter::PluginKind::Kind>,                     \
-        &::spotter::plugin_detail::Destroy<::spotter::PluginKind::Kind>};                          \
-    return &info;                                                                                  \
-  }                                                                                                \
-  BOOST_DLL_ALIAS_SECTIONED(spotter_plugin_detail::spotter_stamp, spotter_abi, spotter)            \
-  BOOST_DLL_ALIAS_SECTIONED(spotter_plugin_detail::spotter_info, spotter_plugin_info, spotter)     \
+///
+/// It defines, in the "spotter" section, the AbiStamp `spotter_abi` and `spotter_meta`: the kind
+/// (the token, "kEnv"), name, version and summary as NUL-separated text. The host reads both from
+/// the file without loading it. The exported function `spotter_plugin_info` gives the full
+/// PluginInfo once the library is loaded.
+#define SPOTTER_PLUGIN(Class, Kind, Name, Version, Summary)                                  \
+  static_assert(                                                                             \
+      std::is_base_of_v<::spotter::KindInterface<::spotter::PluginKind::Kind>::type, Class>, \
+      "SPOTTER_PLUGIN: " #Class " must derive from the interface of kind " #Kind);           \
+  static_assert(std::is_constructible_v<Class, const ::spotter::ParamValues&>,               \
+                "SPOTTER_PLUGIN: " #Class " needs a constructor taking const ParamValues&"); \
+  static_assert(std::is_same_v<decltype(&Class::Schema), ::spotter::ParamSchema (*)()>,      \
+                "SPOTTER_PLUGIN: " #Class " needs 'static spotter::ParamSchema Schema()'");  \
+  extern "C" SPOTTER_SECTION_DATA const ::spotter::AbiStamp spotter_abi =                    \
+      SPOTTER_ABI_STAMP(sizeof(::spotter::PluginInfo), alignof(::spotter::PluginInfo));      \
+  extern "C" SPOTTER_SECTION_DATA const char spotter_meta[] =                                \
+      #Kind "\0" Name "\0" Version "\0" Summary;                                             \
+  extern "C" __attribute__((visibility("default"))) const ::spotter::PluginInfo*             \
+  spotter_plugin_info() {                                                                    \
+    static const ::spotter::PluginInfo info = {                                              \
+        ::spotter::PluginKind::Kind,                                                         \
+        Name,                                                                                \
+        Version,                                                                             \
+        Summary,                                                                             \
+        SPOTTER_SDK_VERSION,                                                                 \
+        &Class::Schema,                                                                      \
+        &::spotter::plugin_detail::Create<Class, ::spotter::PluginKind::Kind>,               \
+        &::spotter::plugin_detail::Destroy<::spotter::PluginKind::Kind>};                    \
+    return &info;                                                                            \
   }
