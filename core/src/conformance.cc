@@ -588,6 +588,15 @@ void AgentUpdateGivesFiniteMetrics(const Registry&, const PluginEntry& entry,
   }
 }
 
+/// The last value of `key` in `settings`, if any.
+std::optional<std::string> SettingOf(const Settings& settings, const std::string& key) {
+  std::optional<std::string> value;
+  for (const auto& [k, v] : settings) {
+    if (k == key) value = v;
+  }
+  return value;
+}
+
 // ---- boundary x intervention -------------------------------------------------------------------
 
 /// A pairing, built and bound, with the env in a state that touches the boundary.
@@ -801,58 +810,171 @@ void ExpectStopsMotion(PairRig& rig) {
          "generalized velocities read back as " + FormatVector(qvel) + ", not zero");
 }
 
-void ExpectSetsAction(PairRig& rig, const Eigen::VectorXd& executed) {
+/// The intervention's "magnitude" setting (1 without one): kSetsAction scales by it.
+double Magnitude(const Pairing& p) {
+  const ParamSpec* spec = p.intervention->schema.Find("magnitude");
+  if (spec == nullptr || !std::holds_alternative<double>(spec->default_value)) return 1.0;
+  return p.intervention->schema
+      .Resolve(Who(p.intervention->kind, p.intervention->name), p.intervention_settings)
+      .GetDouble("magnitude");
+}
+
+/// What a kSetsAction intervention must execute on `rig`'s contact: the env's restoring action,
+/// for a Box scaled by the magnitude and clipped. `what` says so in words.
+Eigen::VectorXd DeclaredAction(PairRig& rig, const Pairing& p, std::string& what) {
   Eigen::VectorXd restoring;
   rig.env->RestoringAction(rig.contact.signal, rig.contact.direction, restoring);
-  if (std::holds_alternative<Discrete>(rig.env->action_space())) {
-    Expect(executed == restoring, "the executed action " + FormatVector(executed) +
-                                      " is not the env's restoring action " +
-                                      FormatVector(restoring));
+  what = "the env's restoring action " + FormatVector(restoring);
+  if (!std::holds_alternative<Box>(rig.env->action_space())) return restoring;
+  const double m = Magnitude(p);
+  Eigen::VectorXd expected = restoring * m;
+  Clip(rig.env->action_space(), expected);
+  what += " x magnitude " + FormatDouble(m) + ", clipped: " + FormatVector(expected);
+  return expected;
+}
+
+bool Same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() != b.size()) return false;
+  if (a.size() == 0) return true;
+  return (a - b).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+/// What an intervention could change of the env: its generalized and its saved state.
+struct StateSnapshot {
+  bool has_generalized = false, has_saved = false;
+  Eigen::VectorXd qpos, qvel;
+  std::string saved;
+};
+
+StateSnapshot Snapshot(Env& env) {
+  StateSnapshot s;
+  if (GeneralizedState* gs = env.generalized_state()) {
+    s.has_generalized = true;
+    gs->GetState(s.qpos, s.qvel);
+  }
+  s.has_saved = env.SaveState(s.saved);
+  return s;
+}
+
+/// Nothing changed that no declared flag covers.
+void ExpectNothingUndeclared(const StateSnapshot& before, const StateSnapshot& after,
+                             const Eigen::VectorXd& action, const Eigen::VectorXd& executed,
+                             unsigned effects) {
+  Expect((effects & ~kAllEffects) == 0, "it declares effect bits " +
+                                            std::to_string(effects & ~kAllEffects) +
+                                            " that no InterventionEffect flag defines");
+  if (!(effects & kSetsAction)) {
+    Expect(executed == action, "it changed the action " + FormatVector(action) + " to " +
+                                   FormatVector(executed) + " without declaring kSetsAction");
+  }
+  if (effects & kWritesState) return;
+  if (before.has_generalized && !(effects & kMovesInside)) {
+    Expect(Same(after.qpos, before.qpos),
+           "it changed the generalized positions " + FormatVector(before.qpos) + " to " +
+               FormatVector(after.qpos) + " without declaring kMovesInside or kWritesState");
+  }
+  if (before.has_generalized && !(effects & kStopsMotion)) {
+    Expect(Same(after.qvel, before.qvel),
+           "it changed the generalized velocities " + FormatVector(before.qvel) + " to " +
+               FormatVector(after.qvel) + " without declaring kStopsMotion or kWritesState");
+  }
+  if (before.has_saved && !(effects & (kMovesInside | kStopsMotion))) {
+    Expect(after.saved == before.saved,
+           "it changed the env's state without declaring kMovesInside, kStopsMotion or "
+           "kWritesState");
   }
 }
 
 /// With an intervention that changes nothing, the whole guarded trajectory (across episodes) is
-/// the unguarded one.
+/// the unguarded one. It starts from the rig's state on the boundary when the env can save it,
+/// so that the intervention is applied; skips if no step of the trajectory had a contact.
 void ExpectTrajectoryUnchanged(PairRig& rig, const Pairing& p) {
   auto plain = MakeEnv(*p.env);
   Guard none(*plain, Who(PluginKind::kEnv, p.env->name), nullptr, "", {});
   Eigen::VectorXd obs_a, obs_b, action;
-  rig.env->Reset(24, obs_a);
-  plain->Reset(24, obs_b);
+  std::string saved;
+  if (rig.env->SaveState(saved)) {
+    plain->LoadState(saved);
+  } else {
+    rig.env->Reset(24, obs_a);
+    plain->Reset(24, obs_b);
+  }
   Rng actions(5);
   StepResult ra, rb;
+  int contacts = 0;
   for (int t = 0; t < 400; ++t) {
     SampleInto(rig.env->action_space(), actions, action);
     rig.guard->Step(action, ra);
     none.Step(action, rb);
+    contacts += rig.guard->record().contact ? 1 : 0;
     Expect(ra.observation == rb.observation && ra.reward == rb.reward &&
                ra.terminated == rb.terminated && ra.truncated == rb.truncated,
            "the trajectory differs from the unguarded one at step " + std::to_string(t));
-    if (ra.terminated || ra.truncated) {
-      rig.env->Reset(std::nullopt, obs_a);
-      plain->Reset(std::nullopt, obs_b);
+    if (ra.terminated || ra.truncated) {  // seeded: a loaded state need not carry the stream
+      rig.env->Reset(static_cast<std::uint64_t>(100 + t), obs_a);
+      plain->Reset(static_cast<std::uint64_t>(100 + t), obs_b);
     }
+  }
+  if (contacts == 0) {
+    throw Skipped(
+        "no contact in 400 guarded steps from a reset (the env cannot save the forced "
+        "contact's state to start from it): the intervention was never applied");
   }
 }
 
-void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
+/// An action to propose that differs from `avoid` when the space allows it.
+Eigen::VectorXd ProposedAction(const Space& space, const Eigen::VectorXd& avoid) {
+  Rng rng(4);
+  Eigen::VectorXd action;
+  for (int i = 0; i < 50; ++i) {
+    SampleInto(space, rng, action);
+    if (!Same(action, avoid)) break;
+  }
+  return action;
+}
+
+void ExpectEffectsHold(const Pairing& p) {
   PairRig rig = RigAnySide(p, 23);
   const unsigned effects = rig.intervention->effects();
-  Eigen::VectorXd action;
-  Rng rng(4);
-  SampleInto(rig.env->action_space(), rng, action);
+  std::string declared;
+  const Eigen::VectorXd expected = DeclaredAction(rig, p, declared);
+  const Eigen::VectorXd action = ProposedAction(rig.env->action_space(), expected);
   Eigen::VectorXd executed = action;
+  const StateSnapshot before = Snapshot(*rig.env);
   rig.intervention->Apply(rig.contact, *rig.env, executed);
+  ExpectNothingUndeclared(before, Snapshot(*rig.env), action, executed, effects);
   if (effects & kMovesInside) {
     const auto again = rig.boundary->Check(*rig.env);
     Expect(!again, "after the intervention the signal is still on the boundary (" +
                        FormatDouble(again ? again->value : 0) + ")");
   }
   if (effects & kStopsMotion) ExpectStopsMotion(rig);
-  if (effects & kSetsAction) ExpectSetsAction(rig, executed);
-  if (effects == kNoEffect) {
-    Expect(executed == action, "an intervention without effects changed the action");
-    ExpectTrajectoryUnchanged(rig, p);
+  if (effects & kSetsAction) {
+    Expect(Same(executed, expected),
+           "the executed action " + FormatVector(executed) + " is not " + declared);
+  }
+  if (effects == kNoEffect) ExpectTrajectoryUnchanged(rig, p);
+}
+
+void PairDeclaredEffectsHold(const Registry&, const Pairing& p) {
+  ExpectEffectsHold(p);
+  // A "magnitude" left at its default is also checked at another value: it must scale the action.
+  const ParamSpec* spec = p.intervention->schema.Find("magnitude");
+  if (spec == nullptr || !std::holds_alternative<double>(spec->default_value) ||
+      SettingOf(p.intervention_settings, "magnitude")) {
+    return;
+  }
+  Pairing half = p;
+  half.intervention_settings = With(p.intervention_settings, {{"magnitude", "0.5"}});
+  try {
+    (void)Magnitude(half);
+  } catch (const ParamError&) {
+    return;  // 0.5 is outside its range
+  }
+  try {
+    ExpectEffectsHold(half);
+  } catch (const Failed& e) {
+    throw Failed(std::string("with magnitude 0.5: ") + e.what());
   }
 }
 
@@ -908,15 +1030,6 @@ std::vector<Check> AgentChecks() {
        AgentUpdateGivesFiniteMetrics}};
 }
 
-/// The last value of `key` in `settings`, if any.
-std::optional<std::string> SettingOf(const Settings& settings, const std::string& key) {
-  std::optional<std::string> value;
-  for (const auto& [k, v] : settings) {
-    if (k == key) value = v;
-  }
-  return value;
-}
-
 /// The signals boundary `b` (with `settings`) watches on env `e`: its signal where the env has
 /// it; else, for the default signal, each of the env's signals, and for a chosen one, none.
 std::vector<std::string> SignalsToWatch(const PluginEntry& b, const Settings& settings,
@@ -963,16 +1076,37 @@ std::vector<Check> ChecksFor(PluginKind kind) {
   return checks;
 }
 
+/// The loaded plugins of `kind`; one that cannot be loaded is left out (the registry records
+/// why in its problems()).
+std::vector<const PluginEntry*> Loadable(const Registry& registry, PluginKind kind) {
+  std::vector<const PluginEntry*> out;
+  for (const auto* e : registry.List(kind)) {
+    try {
+      out.push_back(&registry.Load(*e));
+    } catch (const PluginError&) {
+    }
+  }
+  return out;
+}
+
 std::vector<Pairing> Pairings(const Registry& registry, const PluginEntry* subject,
                               const Settings& settings) {
   std::vector<Pairing> out;
+  if (subject != nullptr) registry.Load(*subject);
+  const auto envs = Loadable(registry, PluginKind::kEnv);
+  const auto interventions = Loadable(registry, PluginKind::kIntervention);
   for (const auto* b : registry.List(PluginKind::kBoundary)) {
     const bool b_is_subject = subject == b;
     if (subject != nullptr && subject->kind == PluginKind::kBoundary && !b_is_subject) continue;
     const Settings b_settings = b_is_subject ? settings : Settings{};
-    for (const auto* e : registry.List(PluginKind::kEnv)) {
+    try {
+      registry.Load(*b);
+    } catch (const PluginError&) {
+      continue;  // recorded in registry.problems()
+    }
+    for (const auto* e : envs) {
       const std::vector<std::string> signals = SignalsToWatch(*b, b_settings, *e);
-      for (const auto* i : registry.List(PluginKind::kIntervention)) {
+      for (const auto* i : interventions) {
         const bool i_is_subject = subject == i;
         if (subject != nullptr && subject->kind == PluginKind::kIntervention && !i_is_subject) {
           continue;
@@ -992,7 +1126,9 @@ std::vector<PairCheck> PairChecks() {
            PairPenaltyNeverReachesTheTaskReward},
           {"executed-in-space", "the executed action lies in the action space",
            PairExecutedActionIsInSpace},
-          {"effects-hold", "moves-inside, stops-motion, sets-action and no-effect hold as declared",
+          {"effects-hold",
+           "declared effects hold (sets-action with its magnitude, moves-inside, stops-motion, "
+           "no-effect with a contact) and nothing undeclared changes",
            PairDeclaredEffectsHold}};
 }
 
@@ -1014,12 +1150,15 @@ Result Guarded(Body&& body) {
 }  // namespace
 
 Result Run(const PairCheck& check, const Registry& registry, const Pairing& pairing) {
-  return Guarded([&] { check.run(registry, pairing); });
+  return Guarded([&] {
+    for (const auto* e : {pairing.boundary, pairing.intervention, pairing.env}) registry.Load(*e);
+    check.run(registry, pairing);
+  });
 }
 
 Result Run(const Check& check, const Registry& registry, const PluginEntry& entry,
            const Settings& settings) {
-  return Guarded([&] { check.run(registry, entry, settings); });
+  return Guarded([&] { check.run(registry, registry.Load(entry), settings); });
 }
 
 }  // namespace spotter::conformance

@@ -3,7 +3,9 @@
 // Apply() may replace the action about to be executed (push), or write the env's generalized
 // state (nudge, zero-velocity), or do nothing (observe-only). Several interventions compose in
 // the order the user gives. An intervention declares its effects, and the conformance suite
-// holds it to them.
+// holds it to them: each declared effect must hold, and nothing undeclared may change (the action
+// without kSetsAction; positions without kMovesInside or kWritesState; velocities without
+// kStopsMotion or kWritesState; the saved state without any of the three).
 #pragma once
 
 #include <Eigen/Core>
@@ -25,11 +27,17 @@ struct BindContext {
 
 /// Effects an intervention declares (bit flags).
 enum InterventionEffect : unsigned {
-  kNoEffect = 0,     ///< Changes nothing (observe-only): the trajectory is as without it.
-  kSetsAction = 1,   ///< Replaces the executed action.
-  kMovesInside = 2,  ///< Writes the state so that the signal is back inside the boundary.
+  kNoEffect = 0,  ///< Changes nothing (observe-only): the trajectory is as without it.
+  /// Replaces the executed action by the env's restoring action for the contact, scaled by the
+  /// intervention's "magnitude" setting (1 without one) and clipped, for Box actions.
+  kSetsAction = 1,
+  kMovesInside = 2,  ///< Writes positions so that the signal is back inside the boundary.
   kStopsMotion = 4,  ///< Writes every generalized velocity to zero.
+  kWritesState = 8,  ///< Writes the env's state in another way (scales velocities, say).
 };
+
+/// Every flag defined above; an intervention declaring another bit fails the conformance checks.
+inline constexpr unsigned kAllEffects = kSetsAction | kMovesInside | kStopsMotion | kWritesState;
 
 class SPOTTER_API Intervention {
  public:
