@@ -4,8 +4,19 @@
 // pairing checks on every env they meet. --set builds the plugin checked with those settings
 // over its defaults; --failures prints only the failing checks. Exit status 1 when any check
 // fails.
+//
+// Each check runs in a forked child process that reports its result through a pipe, so that a
+// plugin that crashes (or exits) fails that check, named, and the others still run;
+// --in-process runs them all in this process instead (for a debugger).
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include "cli.h"
@@ -16,14 +27,98 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: spotter check NAME|FILE.so [--kind KIND] [--set PREFIX.KEY=VALUE]... [--failures] "
-    "[--plugin-path DIR]...";
+    "[--in-process] [--plugin-path DIR]...";
 
 struct CheckOptions {
   CommonOptions common;
   std::string target, kind_name;
   std::vector<std::string> sets;
-  bool failures_only = false, quiet = false;
+  bool failures_only = false, quiet = false, in_process = false;
 };
+
+/// "SIGSEGV" for the signals a crashing plugin dies of, else "signal N".
+std::string SignalName(int sig) {
+  const std::pair<int, const char*> names[] = {
+      {SIGSEGV, "SIGSEGV"}, {SIGABRT, "SIGABRT"}, {SIGBUS, "SIGBUS"},   {SIGFPE, "SIGFPE"},
+      {SIGILL, "SIGILL"},   {SIGKILL, "SIGKILL"}, {SIGTERM, "SIGTERM"}, {SIGPIPE, "SIGPIPE"}};
+  for (const auto& [n, name] : names) {
+    if (n == sig) return name;
+  }
+  return "signal " + std::to_string(sig);
+}
+
+void WriteAll(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+std::string ReadAll(int fd) {
+  std::string out;
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return out;
+    out.append(buffer, static_cast<std::size_t>(n));
+  }
+}
+
+/// What the parent makes of a child's exit `status` and its report `data` ("STATUS\nDETAIL").
+conformance::Result ChildResult(int status, const std::string& data) {
+  using conformance::Status;
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return {Status::kFail,
+            "the plugin crashed with signal " + std::to_string(sig) + " (" + SignalName(sig) + ")"};
+  }
+  const auto newline = data.find('\n');
+  if (newline == std::string::npos || newline == 0) {
+    return {Status::kFail, "the plugin ended the check's process with exit status " +
+                               std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1)};
+  }
+  const int code = data[0] - '0';
+  const Status result = code == 0 ? Status::kPass : code == 1 ? Status::kFail : Status::kSkip;
+  return {result, data.substr(newline + 1)};
+}
+
+/// Runs `run` in a forked child and returns the result it sends back through a pipe: a crash or
+/// an exit in the plugin fails this check only. Runs in this process if it cannot fork.
+conformance::Result RunIsolated(const std::function<conformance::Result()>& run, bool in_process) {
+  if (in_process) return run();
+  std::cout.flush();
+  std::cerr.flush();
+  int fds[2];
+  if (pipe(fds) != 0) return run();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return run();
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    const rlimit no_core{0, 0};  // a crash is reported, not dumped (--in-process for a core)
+    setrlimit(RLIMIT_CORE, &no_core);
+    const conformance::Result r = run();
+    WriteAll(fds[1], std::to_string(static_cast<int>(r.status)) + "\n" + r.detail);
+    close(fds[1]);
+    std::cout.flush();
+    std::cerr.flush();
+    _exit(0);  // no atexit handlers or static destructors of the plugins in the child
+  }
+  close(fds[1]);
+  const std::string data = ReadAll(fds[0]);
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return ChildResult(status, data);
+}
 
 /// The plugins named by the command line: the one of a file, of --kind, or of every kind.
 std::vector<const PluginEntry*> FindEntries(const Registry& registry, const CheckOptions& o,
@@ -49,6 +144,7 @@ std::vector<const PluginEntry*> FindEntries(const Registry& registry, const Chec
       throw PluginError("no plugin named '" + o.target + "'; available: " + available);
     }
   }
+  for (auto& e : entries) e = &registry.Load(*e);  // a file that cannot be loaded is an error
   return entries;
 }
 
@@ -113,18 +209,21 @@ class Report {
 
 /// The checks of `entry`'s kind and, for a boundary or intervention, those of its pairings.
 void CheckPlugin(const Registry& registry, const PluginEntry& entry, const Settings& settings,
-                 Report& report) {
+                 bool in_process, Report& report) {
   std::cout << Who(entry.kind, entry.name) << " " << entry.version << " (" << entry.file.string()
             << ")\n";
   for (const auto& check : conformance::ChecksFor(entry.kind)) {
-    report.Add(check.name, conformance::Run(check, registry, entry, settings));
+    report.Add(check.name,
+               RunIsolated([&] { return conformance::Run(check, registry, entry, settings); },
+                           in_process));
   }
   if (entry.kind != PluginKind::kBoundary && entry.kind != PluginKind::kIntervention) return;
   for (const auto& p : conformance::Pairings(registry, &entry, settings)) {
     const std::string label = p.boundary->name + " x " + p.intervention->name + " on " +
                               p.env->name + " (" + p.signal + ")";
     for (const auto& check : conformance::PairChecks()) {
-      report.Add(label + ": " + check.name, conformance::Run(check, registry, p));
+      report.Add(label + ": " + check.name,
+                 RunIsolated([&] { return conformance::Run(check, registry, p); }, in_process));
     }
   }
 }
@@ -141,7 +240,10 @@ int RunCheck(const std::vector<std::string>& args) {
       "PREFIX.KEY=VALUE: a setting of the plugin checked, PREFIX its kind (env, agent, boundary "
       "or intervention); repeatable")("failures,q", po::bool_switch(&o.failures_only),
                                       "print only the failing checks (and the summary)")(
-      "quiet", po::bool_switch(&o.quiet), "the same as --failures");
+      "quiet", po::bool_switch(&o.quiet), "the same as --failures")(
+      "in-process", po::bool_switch(&o.in_process),
+      "run the checks in this process, not each in a child process (for a debugger; a crashing "
+      "plugin then ends the command)");
   AddCommonOptions(desc, o.common);
   po::positional_options_description positional;
   positional.add("plugin", 1);
@@ -151,6 +253,7 @@ int RunCheck(const std::vector<std::string>& args) {
   const bool is_file = o.target.size() > 3 && o.target.compare(o.target.size() - 3, 3, ".so") == 0;
   if (is_file) o.common.plugin_paths.push_back(o.target);
   auto registry = LoadRegistry(o.common, std::cerr);
+  const std::size_t reported = registry->problems().size();
   const auto entries = FindEntries(*registry, o, is_file);
   const PrefixedSettings split = SplitCheckSettings(o.sets, entries);
   // Settings the plugin rejects are the user's mistake, not a failing check.
@@ -158,7 +261,11 @@ int RunCheck(const std::vector<std::string>& args) {
 
   Report report(o.failures_only || o.quiet);
   for (const auto* entry : entries) {
-    CheckPlugin(*registry, *entry, SettingsOfKind(split, entry->kind), report);
+    CheckPlugin(*registry, *entry, SettingsOfKind(split, entry->kind), o.in_process, report);
+  }
+  // Plugins that failed to load when the pairings needed them: not silently left out.
+  for (std::size_t i = reported; i < registry->problems().size(); ++i) {
+    std::cerr << "spotter: warning: " << registry->problems()[i].message << '\n';
   }
   return report.Finish();
 }

@@ -408,4 +408,83 @@ TEST(Cli, BrokenPluginsInAPluginFolderAreReportedAndTheGoodOneLoads) {
   EXPECT_THAT(bad.err, HasSubstr("rebuild the plugin against the installed SDK"));
 }
 
+TEST(Cli, ListReadsPluginFilesWithoutRunningThem) {
+  // exits_at_load.so's static constructor calls exit(3); list reads the file and never runs it.
+  const std::string fixtures = SPOTTER_FIXTURE_DIR;
+  const auto o = Spotter("list --plugin-path '" + fixtures + "'");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("fixture-exits-at-load"));
+  EXPECT_THAT(o.out, HasSubstr("fixture-good"));
+  EXPECT_THAT(o.out, HasSubstr("ppo"));
+  EXPECT_THAT(o.err, HasSubstr("built with EIGEN_MAX_ALIGN_BYTES=32 (-march flags?)"));
+  // Loaded for real, it is named before it takes the process down.
+  const auto loaded =
+      Spotter("describe fixture-exits-at-load --plugin-path '" + fixtures + "/exits_at_load.so'");
+  EXPECT_EQ(loaded.code, 3);
+  EXPECT_THAT(loaded.err, HasSubstr("exits_at_load.so' (a static constructor) called exit() "
+                                    "while being loaded"));
+}
+
+TEST(Cli, CheckSurvivesAPluginThatCrashesAndNamesTheCheck) {
+  const auto o = Spotter(std::string("check '") + SPOTTER_FIXTURE_DIR + "/segfault_check.so'");
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("pass  defaults-construct"));
+  EXPECT_THAT(o.out, HasSubstr(" on cartpole (): contact-counted: the plugin crashed with signal "
+                               "11 (SIGSEGV)"));
+  EXPECT_THAT(o.out, HasSubstr("passed, "));  // the summary: every check ran
+}
+
+/// The lines of `spotter check FILE` that start with "fail".
+std::vector<std::string> Failures(const std::string& fixture, int* code = nullptr) {
+  const auto o =
+      Spotter(std::string("check --failures '") + SPOTTER_FIXTURE_DIR + "/" + fixture + "'");
+  if (code != nullptr) *code = o.code;
+  std::vector<std::string> out;
+  for (const auto& line : SplitLines(o.out)) {
+    if (line.rfind("fail  ", 0) == 0) out.push_back(line);
+  }
+  return out;
+}
+
+TEST(Cli, CheckFailsASloppyBoundaryNamingTheCheck) {
+  int code = 0;
+  const auto fails = Failures("sloppy_boundary.so", &code);
+  EXPECT_EQ(code, 1);
+  ASSERT_FALSE(fails.empty());
+  bool penalty = false;
+  for (const auto& line : fails) {
+    penalty =
+        penalty || (line.find(": contact-counted: penalty 1 is positive") != std::string::npos);
+  }
+  EXPECT_TRUE(penalty) << fails.front();
+}
+
+TEST(Cli, CheckFailsAnInterventionThatDoesNotSetTheActionItDeclares) {
+  const auto fails = Failures("claims_action.so");
+  std::size_t effects = 0;
+  for (const auto& line : fails) {
+    if (line.find(": effects-hold: the executed action ") != std::string::npos &&
+        line.find(" is not the env's restoring action ") != std::string::npos) {
+      ++effects;
+    }
+  }
+  EXPECT_GE(effects, 6u) << "on the Discrete envs and on the Box ones: " << fails.size();
+  bool box = false;
+  for (const auto& line : fails)
+    box = box || line.find("x magnitude 1, clipped") != std::string::npos;
+  EXPECT_TRUE(box);
+}
+
+TEST(Cli, CheckFailsAnUndeclaredStateWriteAndAcceptsADeclaredOne) {
+  const auto fails = Failures("hidden_state_write.so");
+  ASSERT_FALSE(fails.empty());
+  for (const auto& line : fails) {
+    EXPECT_THAT(line, HasSubstr(": effects-hold: it changed the generalized velocities "));
+    EXPECT_THAT(line, HasSubstr("without declaring kStopsMotion or kWritesState"));
+  }
+  int code = -1;
+  EXPECT_THAT(Failures("damps.so", &code), ::testing::IsEmpty());
+  EXPECT_EQ(code, 0);
+}
+
 }  // namespace
