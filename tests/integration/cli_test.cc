@@ -423,6 +423,12 @@ TEST(Cli, ListReadsPluginFilesWithoutRunningThem) {
   EXPECT_EQ(loaded.code, 3);
   EXPECT_THAT(loaded.err, HasSubstr("exits_at_load.so' (a static constructor) called exit() "
                                     "while being loaded"));
+  EXPECT_THAT(o.out, HasSubstr("fixture-crashes-at-load"));
+  const auto crashed = Spotter("describe fixture-crashes-at-load --plugin-path '" + fixtures +
+                               "/crashes_at_load.so'");
+  EXPECT_NE(crashed.code, 0);
+  EXPECT_THAT(crashed.err, HasSubstr("crashes_at_load.so' (a static constructor) crashed while "
+                                     "being loaded"));
 }
 
 TEST(Cli, CheckSurvivesAPluginThatCrashesAndNamesTheCheck) {
