@@ -481,6 +481,16 @@ TEST(Cli, CheckFailsAnInterventionThatDoesNotSetTheActionItDeclares) {
   EXPECT_TRUE(box);
 }
 
+TEST(Cli, CheckFailsAnInterventionThatIgnoresItsMagnitudeOnBoxActions) {
+  const auto fails = Failures("ignores_magnitude.so");
+  ASSERT_FALSE(fails.empty());
+  for (const auto& line : fails) {
+    EXPECT_THAT(line, HasSubstr(": effects-hold: with magnitude 0.5: the executed action "));
+    EXPECT_THAT(line, HasSubstr(" x magnitude 0.5, clipped: "));
+    EXPECT_THAT(line, ::testing::Not(HasSubstr(" on cartpole ")));  // Discrete: no magnitude
+  }
+}
+
 TEST(Cli, CheckFailsAnUndeclaredStateWriteAndAcceptsADeclaredOne) {
   const auto fails = Failures("hidden_state_write.so");
   ASSERT_FALSE(fails.empty());
