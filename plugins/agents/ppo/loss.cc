@@ -14,15 +14,6 @@ constexpr double kHalfLog2Pi = 0.91893853320467274178;  // 0.5 * log(2 pi)
 
 }  // namespace
 
-Eigen::VectorXf NormalizeAdvantages(const Eigen::VectorXf& advantages) {
-  const Eigen::Index n = advantages.size();
-  if (n < 2) return advantages;
-  const Eigen::VectorXd a = advantages.cast<double>();
-  const double mean = a.mean();
-  const double std = std::sqrt((a.array() - mean).square().sum() / double(n - 1));
-  return ((a.array() - mean) / (std + 1e-8)).cast<float>().matrix();
-}
-
 /// A second thread that runs one job at a time. A job it has not picked up yet when the caller
 /// is ready to wait is run by the caller instead, so a busy machine costs at most the serial time.
 class EigenGradient::Worker {

@@ -7,9 +7,20 @@
 #include <memory>
 #include <vector>
 
+#include "gae.h"
 #include "net.h"
 
 namespace spotter::agents::ppo {
+
+// The network pieces of agents/common that PPO's loss works on.
+using common::Activation;
+using common::Linear;
+using common::Mlp;
+using common::MlpBackward;
+using common::MlpForward;
+using common::MlpTrace;
+using common::NetLayout;
+using common::NormalizeAdvantages;
 
 /// The loss coefficients, with CleanRL's names.
 struct LossConfig {
@@ -77,9 +88,5 @@ class EigenGradient {
   std::vector<Eigen::MatrixXf> actor_scratch_, critic_scratch_;
   std::unique_ptr<Worker> worker_;
 };
-
-/// Advantages normalized as CleanRL does: (A - mean) / (std + 1e-8), std unbiased; unchanged
-/// for fewer than two samples.
-Eigen::VectorXf NormalizeAdvantages(const Eigen::VectorXf& advantages);
 
 }  // namespace spotter::agents::ppo

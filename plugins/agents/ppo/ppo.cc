@@ -15,18 +15,19 @@
 namespace spotter::agents {
 namespace {
 
-using ppo::Activation;
+using common::Activation;
 
 constexpr const char* kWho = "agent 'ppo'";
 constexpr const char* kStateFile = "ppo_state.bin";
-constexpr double kHalfLog2Pi = 0.91893853320467274178;  // 0.5 * log(2 pi)
+// Version 2: the rollout's bootstrap observations.
+constexpr common::StateFormat kStateFormat{kWho, "PPO state", "spotter-ppo-state\n", 2};
 constexpr double kClip = 10.0;  // observation and reward clip, as CleanRL's wrappers
 constexpr int kMaxWidth = 4096;
 constexpr std::int64_t kMaxBatch = std::int64_t{1} << 24;  // samples per rollout
 
 std::vector<int> HiddenSizes(const std::string& text) {
   std::vector<int> sizes;
-  if (!ppo::ParseHiddenSizes(text, kMaxWidth, sizes)) {
+  if (!common::ParseHiddenSizes(text, kMaxWidth, sizes)) {
     throw ParamError(std::string(kWho) +
                      ": 'hidden_sizes' must be a comma-separated list of layer widths in [1, " +
                      std::to_string(kMaxWidth) + "] such as \"64,64\" (got \"" + text + "\")");
@@ -112,7 +113,8 @@ Ppo::Ppo(const ParamValues& values)
       hidden_(HiddenSizes(values.GetString("hidden_sizes"))),
       activation_(values.GetString("activation") == "relu" ? Activation::kRelu : Activation::kTanh),
       init_log_std_(values.GetDouble("init_log_std")),
-      init_(values.GetString("init") == "uniform" ? ppo::Init::kUniform : ppo::Init::kOrthogonal),
+      init_(values.GetString("init") == "uniform" ? common::Init::kUniform
+                                                  : common::Init::kOrthogonal),
       eigen_backend_(values.GetString("backend") == "eigen") {
   const std::int64_t batch = std::int64_t{num_steps_} * num_envs_;
   if (batch > kMaxBatch) {
@@ -144,13 +146,15 @@ void Ppo::Initialize(const AgentSetup& setup) {
   int outputs = 0;
   if (const auto* d = std::get_if<Discrete>(&setup.action_space)) {
     discrete_ = true;
-    discrete_start_ = d->start;
+    space_.discrete = true;
+    space_.discrete_start = d->start;
     outputs = static_cast<int>(d->n);
   } else {
     const auto& box = std::get<Box>(setup.action_space);
     discrete_ = false;
-    action_low_ = box.low;
-    action_high_ = box.high;
+    space_.discrete = false;
+    space_.low = box.low;
+    space_.high = box.high;
     outputs = static_cast<int>(box.size());
   }
   if (obs_size_ == 0 || outputs == 0) {
@@ -163,9 +167,9 @@ void Ppo::Initialize(const AgentSetup& setup) {
 
   // Networks, initialized from the agent's own generator (CleanRL's layer_init, or uniform).
   rng_.Seed(setup.seed);
-  layout_ = ppo::MakeNetLayout(obs_size_, outputs, discrete_, hidden_, activation_);
+  layout_ = common::MakeNetLayout(obs_size_, outputs, discrete_, hidden_, activation_);
   net_ = std::make_unique<ppo::TorchNet>(layout_);
-  ppo::InitializeNet(layout_, init_log_std_, rng_, net_->params(), init_);
+  common::InitializeNet(layout_, init_log_std_, rng_, net_->params(), init_);
   adam_.Reset(layout_.size);
   adam_.eps = adam_eps_;
 
@@ -201,14 +205,11 @@ void Ppo::Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
     return;
   }
   // Gymnasium NormalizeObservation: (x - mean) / sqrt(var + 1e-8), clipped to [-10, 10].
-  for (Eigen::Index j = 0; j < observations.cols(); ++j)
-    for (Eigen::Index i = 0; i < observations.rows(); ++i)
-      out(i, j) = static_cast<float>(
-          ppo::NormalizeEntry(observations(i, j), obs_rms_.mean[i], obs_rms_.var[i], kClip));
+  common::NormalizeObservations(observations, obs_rms_, kClip, out);
 }
 
 void Ppo::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values,
-                  ppo::MlpTrace* critic_trace) {
+                  common::MlpTrace* critic_trace) {
   if (!eigen_backend_) {
     net_->Forward(x, actor ? &actor_out_ : nullptr, values ? &values_ : nullptr);
     return;
@@ -217,62 +218,25 @@ void Ppo::Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool v
   // overhead. The actor's weights stay packed between the steps of a rollout.
   if (actor) {
     if (!actor_packed_valid_) {
-      ppo::PackWeights(layout_.actor, net_->params(), actor_packed_);
+      common::PackWeights(layout_.actor, net_->params(), actor_packed_);
       actor_packed_valid_ = true;
     }
-    ppo::MlpForward(layout_.actor, net_->params(), x, actor_trace_, actor_packed_.data());
+    common::MlpForward(layout_.actor, net_->params(), x, actor_trace_, actor_packed_.data());
     actor_out_ = actor_trace_.output;
   }
   if (values) {
-    ppo::MlpTrace& trace = critic_trace != nullptr ? *critic_trace : critic_trace_;
-    ppo::MlpForward(layout_.critic, net_->params(), x, trace);
+    common::MlpTrace& trace = critic_trace != nullptr ? *critic_trace : critic_trace_;
+    common::MlpForward(layout_.critic, net_->params(), x, trace);
     values_ = trace.output.row(0).transpose();
   }
 }
 
 double Ppo::ChooseAction(Eigen::Index j, bool deterministic, Eigen::Ref<Eigen::VectorXf> stored,
                          Eigen::Ref<Eigen::VectorXd> action) {
-  const auto out = actor_out_.col(j);
-  if (discrete_) {
-    // Categorical(logits): the argmax, or an inverse-CDF draw from softmax(logits).
-    Eigen::Index k = 0;
-    const double max = double(out.maxCoeff(&k));
-    double log_prob = 0.0;
-    if (!deterministic) {
-      double sum = 0.0;
-      for (Eigen::Index i = 0; i < out.size(); ++i) sum += std::exp(double(out[i]) - max);
-      const double u = rng_.Uniform01() * sum;
-      double cumulative = 0.0;
-      k = out.size() - 1;
-      for (Eigen::Index i = 0; i < out.size() - 1; ++i) {
-        cumulative += std::exp(double(out[i]) - max);
-        if (u < cumulative) {
-          k = i;
-          break;
-        }
-      }
-      log_prob = double(out[k]) - max - std::log(sum);
-    }
-    stored[0] = static_cast<float>(k);
-    action[0] = static_cast<double>(discrete_start_ + k);
-    return log_prob;
-  }
-  // Normal(mu, exp(log_std)): the mean, or mu + sigma * N(0, 1). The log-probability is of the
-  // unclipped sample; the action returned is clipped to the Box.
-  const float* log_std = net_->params() + layout_.log_std;
-  double log_prob = 0.0;
-  for (Eigen::Index d = 0; d < out.size(); ++d) {
-    float a = out[d];
-    if (!deterministic) {
-      const double sigma = std::exp(double(log_std[d]));
-      a = static_cast<float>(double(out[d]) + sigma * rng_.Normal());
-      const double z = (double(a) - double(out[d])) / sigma;
-      log_prob += -0.5 * z * z - double(log_std[d]) - kHalfLog2Pi;
-    }
-    stored[d] = a;
-    action[d] = std::clamp(double(a), action_low_[d], action_high_[d]);
-  }
-  return log_prob;
+  // Categorical over the logits, or Normal(mu, exp(log_std)) clipped to the Box (policy.h).
+  const float* log_std = discrete_ ? nullptr : net_->params() + layout_.log_std;
+  return common::ChooseAction(actor_out_.col(j), log_std, space_, deterministic, rng_, stored,
+                              action);
 }
 
 void Ppo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::MatrixXd& actions) {
@@ -406,9 +370,9 @@ std::vector<Metric> Ppo::Update() {
   }
   // GAE (Schulman et al. 2016, eq. 16) with time-limit bootstrapping; see gae.h.
   Eigen::VectorXf advantages(n), returns(n);
-  ppo::ComputeGae(num_steps_, num_envs_, gamma_, gae_lambda_, r.rewards.data(), r.values.data(),
-                  r.next_values.data(), r.terminated.data(), r.truncated.data(), advantages.data(),
-                  returns.data());
+  common::ComputeGae(num_steps_, num_envs_, gamma_, gae_lambda_, r.rewards.data(), r.values.data(),
+                     r.next_values.data(), r.terminated.data(), r.truncated.data(),
+                     advantages.data(), returns.data());
 
   // Linear annealing: lr = (1 - (update - 1) / num_updates) * learning_rate.
   ++update_;
@@ -449,7 +413,7 @@ std::vector<Metric> Ppo::Update() {
       last = eigen_backend_ ? eigen_.Compute(layout_, net_->params(), mb, loss_, net_->grads())
                             : net_->Gradient(mb, loss_);
       // Global gradient-norm clipping: g *= min(1, max_grad_norm / (|g| + 1e-6)) (off at 0).
-      if (max_grad_norm_ > 0) ppo::ClipGradNorm(net_->grads(), layout_.size, max_grad_norm_);
+      if (max_grad_norm_ > 0) common::ClipGradNorm(net_->grads(), layout_.size, max_grad_norm_);
       // Adam (Kingma & Ba 2015) on the one flat parameter tensor.
       // With adam_bias_correction rltools the actor (and log-std) and the critic get the ages of
       // RLtools' two steps of one optimizer; the critic's parameters follow the actor's.
@@ -484,7 +448,7 @@ std::vector<Metric> Ppo::Update() {
 
 void Ppo::Save(const std::filesystem::path& dir) const {
   RequireInitialized("Save()");
-  ppo::Writer w;
+  common::Writer w;
   // What must match on Load().
   w.Put(obs_size_);
   w.Put(static_cast<std::int32_t>(discrete_));
@@ -521,7 +485,7 @@ void Ppo::Save(const std::filesystem::path& dir) const {
   w.PutArray(r.truncated.data(), r.truncated.size());
   w.PutMatrix(r.proposed);
 
-  WriteFileAtomic(dir / kStateFile, ppo::FrameState(w.out));
+  WriteFileAtomic(dir / kStateFile, common::FrameState(w.out, kStateFormat));
 }
 
 void Ppo::Load(const std::filesystem::path& dir) {
@@ -530,8 +494,8 @@ void Ppo::Load(const std::filesystem::path& dir) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(std::string(kWho) + ": cannot read '" + path + "'");
   const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string payload = ppo::UnframeState(content, path);
-  ppo::Reader rd(payload, path);
+  const std::string payload = common::UnframeState(content, path, kStateFormat);
+  common::Reader rd(payload, path, kStateFormat);
   const auto obs_size = rd.Get<int>();
   const auto discrete = rd.Get<std::int32_t>();
   const auto outputs = rd.Get<int>();
@@ -557,11 +521,11 @@ void Ppo::Load(const std::filesystem::path& dir) {
   // Read everything into copies first, so that a failure leaves the agent as it was.
   std::vector<float> params(static_cast<std::size_t>(size));
   rd.GetArray(params.data(), params.size());
-  ppo::Adam adam = adam_;
+  common::Adam adam = adam_;
   adam.step = rd.Get<std::int64_t>();
   rd.GetMatrix(adam.exp_avg, size, 1);
   rd.GetMatrix(adam.exp_avg_sq, size, 1);
-  ppo::RunningMeanStd obs_rms, return_rms;
+  common::RunningMeanStd obs_rms, return_rms;
   for (auto* rms : {&obs_rms, &return_rms}) {
     const Eigen::Index k = rms == &obs_rms ? obs_size_ : 1;
     rd.GetMatrix(rms->mean, k, 1);

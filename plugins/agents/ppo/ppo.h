@@ -11,6 +11,7 @@
 #include "adam.h"
 #include "loss.h"
 #include "net.h"
+#include "policy.h"
 #include "running_stats.h"
 #include "spotter/agent.h"
 #include "spotter/params.h"
@@ -72,7 +73,7 @@ class Ppo final : public Agent {
   /// Actor outputs into actor_out_ and/or values into values_, with the chosen backend; the
   /// critic's activations go to `critic_trace` (critic_trace_ unless given).
   void Forward(const Eigen::Ref<const Eigen::MatrixXf>& x, bool actor, bool values,
-               ppo::MlpTrace* critic_trace = nullptr);
+               common::MlpTrace* critic_trace = nullptr);
   /// Writes the action of column `j` of actor_out_ into `action`; stores the sample (index or
   /// unclipped value) in `stored` and returns its log-probability (0 when deterministic).
   double ChooseAction(Eigen::Index j, bool deterministic, Eigen::Ref<Eigen::VectorXf> stored,
@@ -90,39 +91,38 @@ class Ppo final : public Agent {
   const ppo::LossConfig loss_;
   const double max_grad_norm_;
   const double adam_eps_;
-  const bool adam_rltools_age_;  ///< adam_bias_correction rltools (see ppo::Adam::Step).
+  const bool adam_rltools_age_;  ///< adam_bias_correction rltools (see common::Adam::Step).
   const double target_kl_;
   const bool norm_obs_;
   const bool norm_obs_frozen_;  ///< norm_obs_stats first_rollout or warmup: rollout 1's only.
   const bool norm_obs_warmup_;  ///< norm_obs_stats warmup: rollout 1 acts raw and is not learned.
   const bool norm_reward_;
   const std::vector<int> hidden_;
-  const ppo::Activation activation_;
+  const common::Activation activation_;
   const double init_log_std_;
-  const ppo::Init init_;
+  const common::Init init_;
   const bool eigen_backend_;
 
   // Set by Initialize().
   bool initialized_ = false;
   int obs_size_ = 0;
   bool discrete_ = true;
-  std::int64_t discrete_start_ = 0;
-  Eigen::VectorXd action_low_, action_high_;
+  common::PolicySpace space_;     ///< The action space, for acting.
   std::int64_t num_updates_ = 0;  ///< For annealing; 0 when the training length is unknown.
-  ppo::NetLayout layout_;
+  common::NetLayout layout_;
   std::unique_ptr<ppo::TorchNet> net_;
   ppo::EigenGradient eigen_;
-  ppo::Adam adam_;
+  common::Adam adam_;
   Rng rng_;
-  ppo::RunningMeanStd obs_rms_;
-  ppo::RunningMeanStd return_rms_;
+  common::RunningMeanStd obs_rms_;
+  common::RunningMeanStd return_rms_;
   Eigen::VectorXd discounted_return_;  ///< Per env instance, for reward scaling.
   std::int64_t update_ = 0;            ///< Updates done.
   Rollout rollout_;
 
   // Work space.
-  ppo::MlpTrace actor_trace_, critic_trace_;
-  ppo::MlpTrace rollout_trace_;      ///< The critic on the whole rollout (kept: it is large).
+  common::MlpTrace actor_trace_, critic_trace_;
+  common::MlpTrace rollout_trace_;   ///< The critic on the whole rollout (kept: it is large).
   std::vector<float> actor_packed_;  ///< PackWeights() of the actor, for acting.
   bool actor_packed_valid_ = false;  ///< False once the weights change.
   Eigen::MatrixXf actor_out_, x_;

@@ -23,7 +23,7 @@ namespace spotter {
 namespace {
 
 namespace fs = std::filesystem;
-using agents::ppo::ComputeGae;
+using agents::common::ComputeGae;
 
 // ---- GAE, against numbers computed by hand -----------------------------------------------------
 
@@ -101,16 +101,16 @@ TEST(Gae, EnvInstancesAreInterleavedAndIndependent) {
 
 // ---- the pieces: init, backends, Adam ----------------------------------------------------------
 
-using agents::ppo::Activation;
-using agents::ppo::NetLayout;
+using agents::common::Activation;
+using agents::common::NetLayout;
 
 TEST(Net, LayerInitIsOrthogonalWithCleanRlGains) {
-  const NetLayout layout = agents::ppo::MakeNetLayout(4, 2, true, {64, 64}, Activation::kTanh);
+  const NetLayout layout = agents::common::MakeNetLayout(4, 2, true, {64, 64}, Activation::kTanh);
   agents::ppo::TorchNet net(layout);
   Rng rng(3);
-  agents::ppo::InitializeNet(layout, 0.0, rng, net.params());
-  auto check = [&](const agents::ppo::Linear& l, double gain) {
-    const Eigen::Map<const agents::ppo::RowMatrixXf> w(net.params() + l.weight, l.out, l.in);
+  agents::common::InitializeNet(layout, 0.0, rng, net.params());
+  auto check = [&](const agents::common::Linear& l, double gain) {
+    const Eigen::Map<const agents::common::RowMatrixXf> w(net.params() + l.weight, l.out, l.in);
     // Orthonormal rows (out <= in) or columns (out > in), times the gain.
     const Eigen::MatrixXd g = l.out <= l.in ? Eigen::MatrixXd((w * w.transpose()).cast<double>())
                                             : Eigen::MatrixXd((w.transpose() * w).cast<double>());
@@ -125,13 +125,14 @@ TEST(Net, LayerInitIsOrthogonalWithCleanRlGains) {
 }
 
 TEST(Net, UniformInitIsTorchLinearDefaultOnEveryLayer) {
-  const NetLayout layout = agents::ppo::MakeNetLayout(3, 1, false, {64, 64}, Activation::kRelu);
+  const NetLayout layout = agents::common::MakeNetLayout(3, 1, false, {64, 64}, Activation::kRelu);
   agents::ppo::TorchNet net(layout), same(layout);
   Rng rng(3), rng_again(3);
-  agents::ppo::InitializeNet(layout, 0.5, rng, net.params(), agents::ppo::Init::kUniform);
-  agents::ppo::InitializeNet(layout, 0.5, rng_again, same.params(), agents::ppo::Init::kUniform);
+  agents::common::InitializeNet(layout, 0.5, rng, net.params(), agents::common::Init::kUniform);
+  agents::common::InitializeNet(layout, 0.5, rng_again, same.params(),
+                                agents::common::Init::kUniform);
   EXPECT_TRUE(std::equal(net.params(), net.params() + layout.size, same.params()));
-  auto check = [&](const agents::ppo::Linear& l) {
+  auto check = [&](const agents::common::Linear& l) {
     const double bound = 1.0 / std::sqrt(double(l.in));
     for (const auto& [offset, count] : {std::pair{l.weight, std::int64_t{l.in} * l.out},
                                         std::pair{l.bias, std::int64_t{l.out}}}) {
@@ -205,10 +206,10 @@ class Backends : public ::testing::TestWithParam<BackendCase> {};
 
 TEST_P(Backends, EigenAndTorchGiveTheSameLossAndGradient) {
   const BackendCase c = GetParam();
-  const NetLayout layout = agents::ppo::MakeNetLayout(5, 3, c.discrete, {64, 32}, c.activation);
+  const NetLayout layout = agents::common::MakeNetLayout(5, 3, c.discrete, {64, 32}, c.activation);
   agents::ppo::TorchNet net(layout);
   Rng rng(11);
-  agents::ppo::InitializeNet(layout, -0.3, rng, net.params());
+  agents::common::InitializeNet(layout, -0.3, rng, net.params());
   // Move away from the near-zero policy head of layer_init, so every term matters.
   for (std::int64_t i = 0; i < layout.size; ++i) net.params()[i] += float(rng.Normal(0, 0.05));
   const auto mb = RandomMinibatch(layout, net, 128, rng);
@@ -256,7 +257,7 @@ TEST(Adam, RlToolsAgesCorrectTheTwoPartsAsTwoStepsOfOneOptimizer) {
   Eigen::VectorXf mine(n);
   for (int i = 0; i < n; ++i) mine[i] = float(rng.Normal());
   Eigen::VectorXd p = mine.cast<double>(), m = Eigen::VectorXd::Zero(n), v = m;
-  agents::ppo::Adam adam;
+  agents::common::Adam adam;
   adam.Reset(n);
   adam.eps = 1e-7;
   const double lr = 1e-3, b1 = 0.9, b2 = 0.999;
@@ -275,7 +276,7 @@ TEST(Adam, RlToolsAgesCorrectTheTwoPartsAsTwoStepsOfOneOptimizer) {
   }
   EXPECT_LT((mine.cast<double>() - p).cwiseAbs().maxCoeff(), 1e-6);
   // The ages differ from torch's: the same gradients without the split move elsewhere.
-  agents::ppo::Adam plain;
+  agents::common::Adam plain;
   plain.Reset(n);
   Eigen::VectorXf a = Eigen::VectorXf::Ones(n), b = a, g = Eigen::VectorXf::Constant(n, 0.5f);
   plain.Step(a.data(), g.data(), lr);
@@ -293,7 +294,7 @@ TEST(Adam, MatchesTorchAdamAndClipGradNorm) {
   Eigen::VectorXf mine = Eigen::Map<const Eigen::VectorXf>(p.data_ptr<float>(), n);
   p.set_requires_grad(true);
   torch::optim::Adam torch_adam({p}, torch::optim::AdamOptions(1e-2).eps(1e-5));
-  agents::ppo::Adam adam;
+  agents::common::Adam adam;
   adam.Reset(n);
   for (int step = 0; step < 5; ++step) {
     const double lr = 1e-2 * (1.0 - 0.15 * step);  // annealed, as the agent does
@@ -302,7 +303,7 @@ TEST(Adam, MatchesTorchAdamAndClipGradNorm) {
     for (int i = 0; i < n; ++i) g[i] = float(rng.Normal(0, 0.3));
     p.mutable_grad() = torch::from_blob(g.data(), {n}).clone();
     const double torch_norm = torch::nn::utils::clip_grad_norm_({p}, 0.5);
-    const double my_norm = agents::ppo::ClipGradNorm(g.data(), n, 0.5);
+    const double my_norm = agents::common::ClipGradNorm(g.data(), n, 0.5);
     EXPECT_NEAR(my_norm, torch_norm, 1e-4);
     torch_adam.step();
     adam.Step(mine.data(), g.data(), lr);
@@ -314,15 +315,15 @@ TEST(Adam, MatchesTorchAdamAndClipGradNorm) {
 // ---- the blocked kernels (gemm.h) --------------------------------------------------------------
 
 /// The instruction-set variants this CPU can run.
-std::vector<std::pair<std::string, void (*)(const agents::ppo::GemmArgs&)>> GemmVariants() {
-  std::vector<std::pair<std::string, void (*)(const agents::ppo::GemmArgs&)>> v = {
-      {"generic", agents::ppo::generic::Gemm}};
+std::vector<std::pair<std::string, void (*)(const agents::common::GemmArgs&)>> GemmVariants() {
+  std::vector<std::pair<std::string, void (*)(const agents::common::GemmArgs&)>> v = {
+      {"generic", agents::common::generic::Gemm}};
 #if defined(__x86_64__) && defined(__GNUC__)
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
-    v.emplace_back("avx2", agents::ppo::avx2::Gemm);
+    v.emplace_back("avx2", agents::common::avx2::Gemm);
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
-    v.emplace_back("avx512", agents::ppo::avx512::Gemm);
+    v.emplace_back("avx512", agents::common::avx512::Gemm);
 #endif
   return v;
 }
@@ -345,7 +346,7 @@ TEST(Gemm, EveryVariantMatchesADoubleReferenceOnOddShapes) {
             for (auto* v : {&a, &b, &bb, &c, &h})
               for (float& x : *v) x = float(rng.Normal());
             const std::vector<float> c0 = c;
-            agents::ppo::GemmArgs g;
+            agents::common::GemmArgs g;
             g.m = m, g.n = n, g.k = k, g.a = a.data(), g.lda = lda, g.b = b.data();
             g.b_row = b_row, g.b_col = b_col, g.c = c.data(), g.ldc = ldc;
             g.bias = bias ? bb.data() : nullptr, g.relu = relu, g.accumulate = acc;
@@ -381,7 +382,7 @@ TEST(Gemm, DotRowsAndRowSumsMatchADoubleReference) {
           sums(static_cast<std::size_t>(k));
       for (auto* v : {&w, &x, &b})
         for (float& e : *v) e = float(rng.Normal());
-      agents::ppo::DotRows(m, n, k, w.data(), x.data(), ldx, b.data(), out.data(), m + 1);
+      agents::common::DotRows(m, n, k, w.data(), x.data(), ldx, b.data(), out.data(), m + 1);
       for (long c = 0; c < n; ++c) {
         for (long r = 0; r < m; ++r) {
           double s = b[std::size_t(r)];
@@ -390,7 +391,7 @@ TEST(Gemm, DotRowsAndRowSumsMatchADoubleReference) {
           EXPECT_NEAR(out[std::size_t(r + c * (m + 1))], s, 1e-4) << m << " " << k;
         }
       }
-      agents::ppo::RowSums(k, n, x.data(), ldx, sums.data());
+      agents::common::RowSums(k, n, x.data(), ldx, sums.data());
       for (long r = 0; r < k; ++r) {
         double s = 0;
         for (long c = 0; c < n; ++c) s += x[std::size_t(r + c * ldx)];
@@ -404,26 +405,26 @@ TEST(Gemm, AColumnGetsTheSameBitsAloneAsInsideABatch) {
   // Deferring V(s_t) of a rollout to one batched pass relies on it: a column's outputs do not
   // depend on the batch around it.
   for (const Activation activation : {Activation::kRelu, Activation::kTanh}) {
-    const NetLayout layout = agents::ppo::MakeNetLayout(3, 1, false, {64, 64}, activation);
+    const NetLayout layout = agents::common::MakeNetLayout(3, 1, false, {64, 64}, activation);
     agents::ppo::TorchNet net(layout);
     Rng rng(8);
-    agents::ppo::InitializeNet(layout, 0.0, rng, net.params());
+    agents::common::InitializeNet(layout, 0.0, rng, net.params());
     Eigen::MatrixXf x(3, 37);
     for (int i = 0; i < x.size(); ++i) x.data()[i] = float(rng.Normal());
-    agents::ppo::MlpTrace batch, single;
-    agents::ppo::MlpForward(layout.critic, net.params(), x, batch);
+    agents::common::MlpTrace batch, single;
+    agents::common::MlpForward(layout.critic, net.params(), x, batch);
     for (Eigen::Index c = 0; c < x.cols(); ++c) {
-      agents::ppo::MlpForward(layout.critic, net.params(), x.col(c), single);
+      agents::common::MlpForward(layout.critic, net.params(), x.col(c), single);
       ASSERT_EQ(single.output(0, 0), batch.output(0, c)) << c;
     }
   }
 }
 
 TEST(Gemm, TheMinibatchGradientIsTheSameBitsEveryTime) {
-  const NetLayout layout = agents::ppo::MakeNetLayout(3, 1, false, {64, 64}, Activation::kRelu);
+  const NetLayout layout = agents::common::MakeNetLayout(3, 1, false, {64, 64}, Activation::kRelu);
   agents::ppo::TorchNet net(layout);
   Rng rng(9);
-  agents::ppo::InitializeNet(layout, 0.69, rng, net.params());
+  agents::common::InitializeNet(layout, 0.69, rng, net.params());
   for (std::int64_t i = 0; i < layout.size; ++i) net.params()[i] += float(rng.Normal(0, 0.05));
   const auto mb = RandomMinibatch(layout, net, 256, rng);
   agents::ppo::LossConfig config;

@@ -5,10 +5,6 @@
 #include <cmath>
 #include <cstring>
 
-// OpenBLAS's thread control, when the BLAS loaded at run time is OpenBLAS (weak: absent
-// otherwise).
-extern "C" void openblas_set_num_threads(int threads) __attribute__((weak));
-
 namespace spotter::agents::ppo {
 
 struct TorchNet::Impl {
@@ -143,7 +139,7 @@ LossStats TorchNet::Gradient(const Minibatch& batch, const LossConfig& config) {
 
 void SetThreads(int threads) {
   torch::set_num_threads(threads < 1 ? 1 : threads);
-  if (openblas_set_num_threads != nullptr) openblas_set_num_threads(1);
+  common::SingleThreadBlas();
 }
 
 }  // namespace spotter::agents::ppo

@@ -8,7 +8,7 @@
 
 #include "kernels.h"
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 
 /// Adam (Kingma & Ba 2015) as torch 1.13 implements it, without weight decay or amsgrad:
 ///
@@ -67,4 +67,4 @@ inline double ClipGradNorm(float* grads, std::int64_t size, double max_norm) {
   return norm;
 }
 
-}  // namespace spotter::agents::ppo
+}  // namespace spotter::agents::common

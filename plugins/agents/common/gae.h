@@ -5,9 +5,10 @@
 // numbers.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 
 /// Advantages and returns of a rollout of `num_steps` steps of `num_envs` env instances. Every
 /// array holds entry (t, e) at index t * num_envs + e.
@@ -43,4 +44,8 @@ void ComputeGae(int num_steps, int num_envs, double gamma, double lambda, const 
   }
 }
 
-}  // namespace spotter::agents::ppo
+/// Advantages normalized as CleanRL and Stable-Baselines3 do: (A - mean) / (std + 1e-8), std
+/// unbiased; unchanged for fewer than two samples.
+Eigen::VectorXf NormalizeAdvantages(const Eigen::VectorXf& advantages);
+
+}  // namespace spotter::agents::common

@@ -1,6 +1,6 @@
-// The checkpoint file of the PPO agent: plain values and arrays appended to a string, framed
-// by a magic line, a format version and an FNV-1a checksum, so that a missing, truncated or
-// damaged file is an Error naming it instead of a wrong state. Torch-free.
+// The checkpoint file of an agent (ppo, a2c): plain values and arrays appended to a string,
+// framed by the agent's magic line, a format version and an FNV-1a checksum, so that a missing,
+// truncated or damaged file is an Error naming it instead of a wrong state. Torch-free.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,7 +11,15 @@
 
 #include "spotter/error.h"
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
+
+/// Whose file it is: the names in its errors, its magic line and its format version.
+struct StateFormat {
+  const char* who;    ///< The agent as errors name it, e.g. "agent 'ppo'".
+  const char* what;   ///< What the file holds, e.g. "PPO state".
+  const char* magic;  ///< The first line, with its newline, e.g. "spotter-ppo-state\n".
+  std::uint32_t version;
+};
 
 /// FNV-1a over the checkpoint's payload, to tell a damaged file from a good one.
 inline std::uint64_t Checksum(const char* data, std::size_t size) {
@@ -49,7 +57,8 @@ class Writer {
 /// Reads what a Writer wrote; every failure is a corrupt-file Error naming `file`.
 class Reader {
  public:
-  Reader(const std::string& in, std::string file) : in_(in), file_(std::move(file)) {}
+  Reader(const std::string& in, std::string file, const StateFormat& format)
+      : in_(in), file_(std::move(file)), format_(format) {}
   /// The next value.
   template <class T>
   T Get() {
@@ -85,7 +94,8 @@ class Reader {
   }
   /// @throws Error naming the file and saying `what` is wrong.
   [[noreturn]] void Fail(const std::string& what) const {
-    throw Error("agent 'ppo': '" + file_ + "' is not a usable PPO state: " + what);
+    throw Error(std::string(format_.who) + ": '" + file_ + "' is not a usable " + format_.what +
+                ": " + what);
   }
 
  private:
@@ -96,16 +106,14 @@ class Reader {
   }
   const std::string& in_;
   std::string file_;
+  StateFormat format_;
   std::size_t pos_ = 0;
 };
 
-inline constexpr const char* kStateMagic = "spotter-ppo-state\n";
-inline constexpr std::uint32_t kStateVersion = 2;  // 2: the rollout's bootstrap observations
-
 /// The file content for `payload`: magic line, version, checksum, payload.
-inline std::string FrameState(const std::string& payload) {
-  std::string file = kStateMagic;
-  file.append(reinterpret_cast<const char*>(&kStateVersion), sizeof kStateVersion);
+inline std::string FrameState(const std::string& payload, const StateFormat& format) {
+  std::string file = format.magic;
+  file.append(reinterpret_cast<const char*>(&format.version), sizeof format.version);
   const std::uint64_t sum = Checksum(payload.data(), payload.size());
   file.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   return file + payload;
@@ -113,22 +121,23 @@ inline std::string FrameState(const std::string& payload) {
 
 /// The payload of `content`, read from `file`. @throws Error naming `file` if the magic line, the
 /// version or the checksum is wrong.
-inline std::string UnframeState(const std::string& content, const std::string& file) {
-  const std::size_t magic = std::strlen(kStateMagic);
+inline std::string UnframeState(const std::string& content, const std::string& file,
+                                const StateFormat& format) {
+  const std::size_t magic = std::strlen(format.magic);
   const std::size_t header = magic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
-  const Reader check(content, file);
-  if (content.size() < header || content.compare(0, magic, kStateMagic) != 0)
-    check.Fail("it does not start with 'spotter-ppo-state'");
+  const Reader check(content, file, format);
+  if (content.size() < header || content.compare(0, magic, format.magic) != 0)
+    check.Fail("it does not start with '" + std::string(format.magic, magic - 1) + "'");
   std::uint32_t version = 0;
   std::uint64_t sum = 0;
   std::memcpy(&version, content.data() + magic, sizeof version);
   std::memcpy(&sum, content.data() + magic + sizeof version, sizeof sum);
-  if (version != kStateVersion)
+  if (version != format.version)
     check.Fail("format version " + std::to_string(version) + ", expected " +
-               std::to_string(kStateVersion));
+               std::to_string(format.version));
   std::string payload = content.substr(header);
   if (Checksum(payload.data(), payload.size()) != sum) check.Fail("its checksum does not match");
   return payload;
 }
 
-}  // namespace spotter::agents::ppo
+}  // namespace spotter::agents::common

@@ -7,7 +7,7 @@
 // std:: or Eigen templates): those would be merged across the instruction-set variants by the
 // linker, and a baseline caller could end up in AVX-512 code.
 
-namespace spotter::agents::ppo::SPOTTER_GEMM_NS {
+namespace spotter::agents::common::SPOTTER_GEMM_NS {
 namespace {
 
 constexpr int kW = SPOTTER_GEMM_W;  // floats per vector register
@@ -197,4 +197,4 @@ void RowSums(long m, long n, const float* x, long ldx, float* out) {
   }
 }
 
-}  // namespace spotter::agents::ppo::SPOTTER_GEMM_NS
+}  // namespace spotter::agents::common::SPOTTER_GEMM_NS

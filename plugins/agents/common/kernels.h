@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 
 /// z[i, j] = tanh(z[i, j] + b[i]) over a column-major (rows x cols) matrix. tanh is Eigen's
 /// rational approximation (generic_fast_tanh_float, a few float ulp).
@@ -26,4 +26,4 @@ void ReluBackward(float* d, const float* h, std::int64_t n);
 void AdamUpdate(float* p, float* m, float* v, const float* g, std::int64_t n, float b1, float b2,
                 float step_size, float sqrt_bc2, float eps);
 
-}  // namespace spotter::agents::ppo
+}  // namespace spotter::agents::common

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 
 /// Running mean and (population) variance of vectors, merged batch by batch with the parallel
 /// algorithm of Chan et al. (1979), exactly as Gymnasium's RunningMeanStd: it starts at mean 0,
@@ -53,4 +53,15 @@ inline double NormalizeEntry(double x, double mean, double var, double clip) {
   return std::clamp((x - mean) / std::sqrt(var + 1e-8), -clip, clip);
 }
 
-}  // namespace spotter::agents::ppo
+/// NormalizeEntry() of every entry of `observations` (columns are samples) with the statistics
+/// of `rms`, into float columns.
+inline void NormalizeObservations(const Eigen::Ref<const Eigen::MatrixXd>& observations,
+                                  const RunningMeanStd& rms, double clip,
+                                  Eigen::Ref<Eigen::MatrixXf> out) {
+  for (Eigen::Index j = 0; j < observations.cols(); ++j)
+    for (Eigen::Index i = 0; i < observations.rows(); ++i)
+      out(i, j) =
+          static_cast<float>(NormalizeEntry(observations(i, j), rms.mean[i], rms.var[i], clip));
+}
+
+}  // namespace spotter::agents::common

@@ -7,7 +7,11 @@
 #include <cmath>
 #include <sstream>
 
-namespace spotter::agents::ppo {
+// OpenBLAS's thread control, when the BLAS loaded at run time is OpenBLAS (weak: absent
+// otherwise).
+extern "C" void openblas_set_num_threads(int threads) __attribute__((weak));
+
+namespace spotter::agents::common {
 namespace {
 
 Mlp MakeMlp(int inputs, const std::vector<int>& hidden, int outputs, Activation activation,
@@ -248,4 +252,8 @@ bool ParseHiddenSizes(const std::string& text, int max_width, std::vector<int>& 
   return !sizes.empty() && text.back() != ',';
 }
 
-}  // namespace spotter::agents::ppo
+void SingleThreadBlas() {
+  if (openblas_set_num_threads != nullptr) openblas_set_num_threads(1);
+}
+
+}  // namespace spotter::agents::common

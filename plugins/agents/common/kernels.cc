@@ -5,13 +5,13 @@
 // Clones for x86-64-v4 (AVX-512), v3 (AVX2) and the baseline; other targets get one version.
 // The cloned functions have internal linkage, so their resolvers are not exported.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SPOTTER_PPO_CLONES \
+#define SPOTTER_KERNEL_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
-#define SPOTTER_PPO_CLONES
+#define SPOTTER_KERNEL_CLONES
 #endif
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 namespace {
 
 /// Eigen 3.4's generic_fast_tanh_float as scalar code the compiler vectorizes.
@@ -34,7 +34,7 @@ inline float FastTanh(float a) {
   return std::fabs(a) < 0.0004f ? a : p / q;
 }
 
-SPOTTER_PPO_CLONES
+SPOTTER_KERNEL_CLONES
 void BiasTanhImpl(float* __restrict z, const float* __restrict b, std::int64_t rows,
                   std::int64_t cols) {
   for (std::int64_t j = 0; j < cols; ++j) {
@@ -43,7 +43,7 @@ void BiasTanhImpl(float* __restrict z, const float* __restrict b, std::int64_t r
   }
 }
 
-SPOTTER_PPO_CLONES
+SPOTTER_KERNEL_CLONES
 void BiasReluImpl(float* __restrict z, const float* __restrict b, std::int64_t rows,
                   std::int64_t cols) {
   for (std::int64_t j = 0; j < cols; ++j) {
@@ -55,17 +55,17 @@ void BiasReluImpl(float* __restrict z, const float* __restrict b, std::int64_t r
   }
 }
 
-SPOTTER_PPO_CLONES
+SPOTTER_KERNEL_CLONES
 void TanhBackwardImpl(float* __restrict d, const float* __restrict h, std::int64_t n) {
   for (std::int64_t k = 0; k < n; ++k) d[k] *= 1.0f - h[k] * h[k];
 }
 
-SPOTTER_PPO_CLONES
+SPOTTER_KERNEL_CLONES
 void ReluBackwardImpl(float* __restrict d, const float* __restrict h, std::int64_t n) {
   for (std::int64_t k = 0; k < n; ++k) d[k] = h[k] > 0.0f ? d[k] : 0.0f;
 }
 
-SPOTTER_PPO_CLONES
+SPOTTER_KERNEL_CLONES
 void AdamUpdateImpl(float* __restrict p, float* __restrict m, float* __restrict v,
                     const float* __restrict g, std::int64_t n, float b1, float b2, float step_size,
                     float sqrt_bc2, float eps) {
@@ -92,4 +92,4 @@ void AdamUpdate(float* p, float* m, float* v, const float* g, std::int64_t n, fl
   AdamUpdateImpl(p, m, v, g, n, b1, b2, step_size, sqrt_bc2, eps);
 }
 
-}  // namespace spotter::agents::ppo
+}  // namespace spotter::agents::common

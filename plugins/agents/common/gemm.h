@@ -10,7 +10,7 @@
 // differ in the last bits between machines with and without FMA.
 #pragma once
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 
 /// C(r, c) = [C(r, c) +] act(bias(r) + sum_p A(r, p) B(p, c)) for r < m, c < n, with
 /// A(r, p) = a[r + p lda], B(p, c) = b[p b_row + c b_col], C(r, c) = c[r + c ldc]; act is relu or
@@ -64,4 +64,4 @@ void DotRows(long m, long n, long k, const float* w, const float* x, long ldx, c
 void RowSums(long m, long n, const float* x, long ldx, float* out);
 }  // namespace generic
 
-}  // namespace spotter::agents::ppo
+}  // namespace spotter::agents::common

@@ -1,6 +1,6 @@
 #include "gemm.h"
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 namespace {
 
 struct Variant {
@@ -41,4 +41,4 @@ void RowSums(long m, long n, const float* x, long ldx, float* out) {
 }
 const char* GemmVariant() { return Chosen().name; }
 
-}  // namespace spotter::agents::ppo
+}  // namespace spotter::agents::common

@@ -1,6 +1,6 @@
 // The actor-critic's parameters in one flat float32 buffer, and the hand-written Eigen forward and
-// backward passes over it. Torch-free: the buffer's memory belongs to a torch tensor
-// (torch_backend.h), these functions only map it.
+// backward passes over it. Torch-free: the buffer's memory belongs to the agent (ppo's is a
+// torch tensor, ppo/torch_backend.h), these functions only map it.
 //
 // Layout, in order: the actor's layers, the log-std vector (Box actions only), the critic's
 // layers. Each layer is a weight of shape (out, in) stored row-major, as torch stores
@@ -15,7 +15,7 @@
 
 #include "spotter/rng.h"
 
-namespace spotter::agents::ppo {
+namespace spotter::agents::common {
 
 enum class Activation { kTanh, kRelu };
 
@@ -92,4 +92,8 @@ void MlpBackward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eig
 /// of at most `max_width` separated by commas (spaces around them allowed).
 bool ParseHiddenSizes(const std::string& text, int max_width, std::vector<int>& sizes);
 
-}  // namespace spotter::agents::ppo
+/// OpenBLAS (when it is the BLAS loaded at run time) to one thread: the matrices here are far
+/// too small to gain from more, and lose a lot under contention.
+void SingleThreadBlas();
+
+}  // namespace spotter::agents::common
