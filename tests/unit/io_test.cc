@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 
 #include <filesystem>
 #include <fstream>
@@ -52,6 +54,44 @@ TEST(AtomicFile, UnwritableFolderNamesTheFile) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("'/nonexistent-folder/x.csv'"), std::string::npos);
   }
+}
+
+/// A "full" device (ENOSPC on every write): /dev/full's twin in the scratch folder when this
+/// process may make device nodes (so an old build that renames over its target clobbers only
+/// the twin), else /dev/full itself.
+fs::path FullDevice(const fs::path& dir) {
+  const fs::path twin = dir / "full";
+  if (::mknod(twin.c_str(), S_IFCHR | 0666, makedev(1, 7)) == 0) return twin;
+  return "/dev/full";
+}
+
+TEST(AtomicFile, ANoSpaceFailureSaysSoAndNamesTheFile) {
+  const auto dir = FreshDir("atomic_full");
+  const fs::path full = FullDevice(dir);
+  try {
+    WriteFileAtomic(full, "some content\n");
+    FAIL() << "writing to " << full << " succeeded";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'" + full.string() + "'"), std::string::npos) << what;
+    EXPECT_NE(what.find("No space left on device"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  // The device is written through, never replaced by a regular file.
+  EXPECT_TRUE(fs::is_character_file(full));
+  AtomicFile file(full);
+  file.stream() << std::string(1 << 16, 'x');  // more than a stream buffer
+  try {
+    file.Commit();
+    FAIL() << "writing to " << full << " succeeded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AtomicFile, ADeviceIsWrittenThroughNotReplaced) {
+  WriteFileAtomic("/dev/null", "nothing\n");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
 }
 
 }  // namespace
