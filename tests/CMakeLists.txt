@@ -121,3 +121,11 @@ target_compile_definitions(sweep_cli_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:sp
 add_dependencies(sweep_cli_tests spotter)
 gtest_discover_tests(sweep_cli_tests TEST_PREFIX "sweep-cli." DISCOVERY_MODE PRE_TEST
                      PROPERTIES TIMEOUT 600)
+
+# Limits on every input (issue 14): numbers out of range, duplicate keys, folders given as
+# files, through the real binary.
+add_executable(limits_tests integration/limits_test.cc)
+target_link_libraries(limits_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock)
+target_compile_definitions(limits_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
+add_dependencies(limits_tests spotter)
+gtest_discover_tests(limits_tests TEST_PREFIX "limits." DISCOVERY_MODE PRE_TEST)

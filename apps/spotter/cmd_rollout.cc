@@ -122,8 +122,13 @@ int RunRollout(const std::vector<std::string>& args) {
             vm)) {
     return 0;
   }
+  constexpr std::int64_t kMaxEpisodes = 1'000'000;
   if (o.episodes < 1) {
     throw UsageError("--episodes " + std::to_string(o.episodes) + " must be at least 1");
+  }
+  if (o.episodes > kMaxEpisodes) {
+    throw UsageError("--episodes " + std::to_string(o.episodes) + " is too many; allowed: 1 to " +
+                     std::to_string(kMaxEpisodes));
   }
   const auto settings = SplitSettings(o.sets, SettingPrefixes());
   if (o.boundary.empty() && !settings.boundary.empty()) {

@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <charconv>
-#include <fstream>
-#include <sstream>
+#include <cstdlib>
+#include <set>
+#include <thread>
 
 #include "spotter/error.h"
 #include "spotter/format.h"
 #include "spotter/guard_factory.h"
+#include "spotter/io.h"
 #include "spotter/registry.h"
 
 namespace spotter {
@@ -35,6 +37,10 @@ std::string Scalar(const YAML::Node& node, const std::string& who) {
   return node.Scalar();
 }
 
+[[noreturn]] void RefuseTwice(const std::string& where, const std::string& key) {
+  throw ParamError(where + ": key '" + key + "' is given twice (give each key once)");
+}
+
 std::string AllowedKeys(bool allow_sweep) {
   std::string text = "env, agent, boundary, intervention, set";
   for (const auto& k : TrainScalarKeys()) {
@@ -56,11 +62,13 @@ void ReadInterventions(TrainSpec& spec, const YAML::Node& node, const std::strin
 }
 
 void ReadSets(TrainSpec& spec, const YAML::Node& node, const std::string& who) {
+  std::set<std::string> seen;
   auto put = [&](const std::string& key, const std::string& value) {
     if (!IsSettingKey(key)) {
       throw ParamError(who + ": '" + key +
                        "' is not PREFIX.KEY with PREFIX env, agent, boundary or intervention");
     }
+    if (!seen.insert(key).second) throw ParamError(who + ": '" + key + "' is given twice");
     spec.sets[key] = NormalizeValue(value);
   };
   if (node.IsMap()) {
@@ -142,6 +150,12 @@ void RequirePositive(std::int64_t value, const char* key, bool zero_allowed = fa
                    " is not allowed; it must be " + (zero_allowed ? "0 or more" : "at least 1"));
 }
 
+void RequireAtMost(std::int64_t value, std::int64_t most, const char* key) {
+  if (value <= most) return;
+  throw ParamError(std::string(key) + " = " + std::to_string(value) +
+                   " is too large; allowed: at most " + std::to_string(most));
+}
+
 }  // namespace
 
 const std::vector<std::string>& TrainScalarKeys() {
@@ -177,6 +191,29 @@ void CheckNumbers(const RunConfig& config) {
   RequirePositive(config.eval_episodes, "eval-episodes");
   RequirePositive(config.threads, "threads");
   RequirePositive(config.checkpoint_every, "checkpoint-every", true);
+  RequireAtMost(config.steps, kMaxSteps, "steps");
+  RequireAtMost(config.eval_episodes, kMaxEvalEpisodes, "eval-episodes");
+  const std::int64_t evaluations = config.steps / config.eval_every;
+  if (evaluations > kMaxEvaluations) {
+    throw ParamError("eval-every = " + std::to_string(config.eval_every) + " gives " +
+                     std::to_string(evaluations) + " evaluations over " +
+                     std::to_string(config.steps) + " steps; allowed: at most " +
+                     std::to_string(kMaxEvaluations) + " (eval-every " +
+                     std::to_string(config.steps / kMaxEvaluations + 1) + " or more)");
+  }
+  CheckThreads(config.threads, std::thread::hardware_concurrency());
+}
+
+void CheckThreads(int threads, unsigned cores) {
+  const char* allow = std::getenv(kAllowThreadsVariable);
+  const bool forced = allow != nullptr && std::string(allow) == "1";
+  if (cores != 0 && threads > static_cast<int>(cores) && !forced) {
+    throw ParamError("threads = " + std::to_string(threads) + " is more than this machine's " +
+                     std::to_string(cores) + " cores; allowed: 1 to " + std::to_string(cores) +
+                     " (set " + kAllowThreadsVariable + "=1 to allow up to " +
+                     std::to_string(kMaxThreads) + ")");
+  }
+  RequireAtMost(threads, kMaxThreads, "threads");
 }
 
 void Validate(const Registry& registry, const RunConfig& config) {
@@ -231,21 +268,19 @@ TrainSpec ParseTrainSpec(const std::string& text, const std::string& where, bool
   TrainSpec spec;
   if (root.IsNull()) return spec;
   if (!root.IsMap()) throw ParamError(where + ": the top level must be a mapping");
+  std::set<std::string> seen;
   for (const auto& item : root) {
-    ReadTopLevel(spec, item.first.as<std::string>(), item.second, where, allow_sweep);
+    const std::string raw = item.first.as<std::string>();
+    const std::string key = Dashed(raw) == "interventions" ? "intervention" : Dashed(raw);
+    if (!seen.insert(key).second) RefuseTwice(where, raw);
+    ReadTopLevel(spec, raw, item.second, where, allow_sweep);
   }
   return spec;
 }
 
 TrainSpec LoadTrainSpec(const std::filesystem::path& file, bool allow_sweep) {
   const std::string where = (allow_sweep ? "sweep file '" : "config '") + file.string() + "'";
-  std::ifstream in(file);
-  if (!in || std::filesystem::is_directory(file)) {
-    throw ParamError(where + ": cannot read the file");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseTrainSpec(text.str(), where, allow_sweep);
+  return ParseTrainSpec(ReadTextFile(file, where), where, allow_sweep);
 }
 
 std::string TrainSpecYaml(const TrainSpec& spec) {

@@ -47,9 +47,23 @@ struct RunConfig {
   std::vector<std::filesystem::path> plugin_files;
 };
 
-/// The numeric rules of a configuration (positive steps, ...), without plugins.
+/// The largest values a configuration may ask for: a number past them is a typo or a run that
+/// would never end (or never start: threads are made before the first step).
+inline constexpr std::int64_t kMaxSteps = 1'000'000'000'000;  ///< 10^12 env steps.
+inline constexpr std::int64_t kMaxEvalEpisodes = 100'000;     ///< Episodes per evaluation.
+inline constexpr std::int64_t kMaxEvaluations = 1'000'000;    ///< steps / eval-every.
+inline constexpr std::int64_t kMaxThreads = 1024;             ///< Even when forced.
+/// Set to 1, allows more threads than the machine's cores (up to kMaxThreads).
+inline constexpr const char* kAllowThreadsVariable = "SPOTTER_ALLOW_THREADS";
+
+/// The numeric rules of a configuration, without plugins: steps 1 to kMaxSteps, eval-every at
+/// least 1 and at most kMaxEvaluations evaluations, eval-episodes 1 to kMaxEvalEpisodes,
+/// checkpoint-every 0 or more, and CheckThreads.
 /// @throws ParamError naming the key, the value and what is allowed.
 SPOTTER_API void CheckNumbers(const RunConfig& config);
+/// Threads: at most kMaxThreads, and at most `cores` (std::thread::hardware_concurrency(); 0:
+/// unknown, no limit) unless the environment has SPOTTER_ALLOW_THREADS=1. @throws ParamError.
+SPOTTER_API void CheckThreads(int threads, unsigned cores);
 /// CheckNumbers, then every plugin name, key and value and the pairing of boundary,
 /// interventions and env, before anything runs. @throws ParamError, PluginError or
 /// CompatibilityError.
