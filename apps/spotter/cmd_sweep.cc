@@ -32,6 +32,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -68,7 +69,7 @@ std::string Host() {
   return buf;
 }
 
-std::string Clock(double seconds) {
+std::string ClockText(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--";
   const long s = std::lround(seconds);
   std::ostringstream o;
@@ -235,18 +236,26 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::vector<std::string>
   return pid;
 }
 
+using Clock = std::chrono::steady_clock;
+
 struct Child {
   pid_t pid;
   std::size_t run;  // index into the slice's runs
-  std::chrono::steady_clock::time_point start;
+  Clock::time_point start;
   bool resumed;
+  std::optional<Clock::time_point> stopped;  // when --run-timeout sent it SIGTERM
+  bool killed = false;                       // SIGKILL after the grace period
 };
+
+/// How long a run stopped by --run-timeout has to checkpoint and exit before SIGKILL.
+constexpr std::chrono::seconds kTimeoutGrace{30};
 
 struct SweepOptions {
   CommonOptions common;
   std::string file, shard_text, out, seeds_text;
   int jobs = 1;
   bool list = false;
+  double run_timeout = 0;  // seconds per run attempt; 0: none
 };
 
 /// The runs of one slice, `jobs` at a time, each a child process; what it prints as it goes.
@@ -264,12 +273,11 @@ class Scheduler {
     }
     child_env_ = ChildEnvironment();
   }
-  void PrepareFolders() const;
   void Announce() const;
   int Execute();
 
  private:
-  enum class State { kPending, kRunning, kDone, kFailed, kHeld };
+  enum class State { kPending, kRunning, kDone, kFailed, kHeld, kTimedOut };
   RunFolder Folder(std::size_t i) const {
     const sweep::Run& r = mine_[i];
     return RunFolder(fs::path(o_.out) / sweep_.settings[r.setting].env() / r.id);
@@ -279,10 +287,13 @@ class Scheduler {
   void Say(const std::string& line) const;
   void Draw(bool force);
   std::string Describe(std::size_t i) const;
+  void PrepareUpTo(std::size_t end);
+  void PrepareFor(std::chrono::milliseconds budget);
   void StartRuns(int stop);
+  void EnforceTimeouts();
   void Reap(int stop);
   void CheckHeld();
-  void Finish(std::size_t i, int code, double secs, bool resumed, int stop);
+  void Finish(const Child& child, int code, double secs, int stop);
   int Summarize(int done_before) const;
 
   const SweepFile& sweep_;
@@ -296,48 +307,59 @@ class Scheduler {
   std::deque<std::size_t> queue_;
   std::vector<Child> children_;
   std::vector<std::size_t> held_;  // runs locked by processes we did not start
-  int finished_now_ = 0, failed_ = 0, resumed_ = 0, seconds_n_ = 0;
+  std::size_t prepared_ = 0;       // runs [0, prepared_) have their folder files
+  int finished_now_ = 0, failed_ = 0, timed_out_ = 0, resumed_ = 0, seconds_n_ = 0;
   double seconds_sum_ = 0;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_draw_ = start_ - std::chrono::seconds(10);
-  std::chrono::steady_clock::time_point last_held_check_ = start_;
+  Clock::time_point start_ = Clock::now();
+  Clock::time_point last_draw_ = start_ - std::chrono::seconds(10);
+  Clock::time_point last_held_check_ = start_;
   bool progress_shown_ = false;
 };
 
-void Scheduler::PrepareFolders() const {
-  // Each run's folder, its settings.json and its resolved train configuration (written once).
-  for (std::size_t i = 0; i < mine_.size(); ++i) {
-    const RunFolder f = Folder(i);
+void Scheduler::PrepareUpTo(std::size_t end) {
+  // Each run's folder, its settings.json (written once) and its resolved train configuration,
+  // in run order: the first runs start at once, the rest are written while they run.
+  for (; prepared_ < std::min(end, mine_.size()); ++prepared_) {
+    const RunFolder f = Folder(prepared_);
     std::error_code ec;
     fs::create_directories(f.dir(), ec);
     if (ec) throw Error("cannot create run folder '" + f.dir().string() + "': " + ec.message());
-    const Setting& s = sweep_.settings[mine_[i].setting];
-    f.WriteSweepInfo(Info(sweep_, s, mine_[i], slice_.shard));
-    f.WriteRunSpec(TrainSpecYaml(sweep::RunSpec(s.config, mine_[i].seed, f.dir())));
+    const sweep::Run& r = mine_[prepared_];
+    const Setting& s = sweep_.settings[r.setting];
+    f.WriteSweepInfo(Info(sweep_, s, r, slice_.shard));
+    f.WriteRunSpec(TrainSpecYaml(sweep::RunSpec(s.config, r.seed, f.dir())));
   }
+}
+
+void Scheduler::PrepareFor(std::chrono::milliseconds budget) {
+  const auto until = Clock::now() + budget;
+  while (prepared_ < mine_.size() && Clock::now() < until) PrepareUpTo(prepared_ + 1);
 }
 
 void Scheduler::Announce() const {
   std::cerr << "sweep " << o_.file << ": " << sweep_.settings.size() << " settings x "
             << sweep_.seeds.size() << " seeds = " << sweep_.run_count() << " runs; slice "
             << shard_name_ << " (" << slice_.source << "): " << mine_.size() << " runs, " << o_.jobs
-            << " at a time, into " << o_.out << '\n';
+            << " at a time, into " << o_.out;
+  if (o_.run_timeout > 0) std::cerr << ", at most " << FormatDouble(o_.run_timeout) << " s each";
+  std::cerr << '\n';
 }
 
 std::string Scheduler::ProgressText() const {
   const int done = Count(State::kDone), running = Count(State::kRunning);
   const int waiting = Count(State::kHeld);
-  const int left = static_cast<int>(mine_.size()) - done - Count(State::kFailed);
+  const int left =
+      static_cast<int>(mine_.size()) - done - Count(State::kFailed) - Count(State::kTimedOut);
   double eta = NAN;
   if (seconds_n_ > 0)
     eta = seconds_sum_ / seconds_n_ * std::ceil(static_cast<double>(left) / o_.jobs);
   std::ostringstream out;
   out << "sweep " << done << "/" << mine_.size() << " done, " << running << " running, " << failed_
       << " failed";
+  if (timed_out_ > 0) out << ", " << timed_out_ << " timed out";
   if (waiting > 0) out << ", " << waiting << " held by other processes";
-  out << "  elapsed "
-      << Clock(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count())
-      << "  ETA " << Clock(left == 0 ? 0.0 : eta);
+  out << "  elapsed " << ClockText(std::chrono::duration<double>(Clock::now() - start_).count())
+      << "  ETA " << ClockText(left == 0 ? 0.0 : eta);
   return out.str();
 }
 
@@ -349,7 +371,7 @@ void Scheduler::Say(const std::string& line) const {
 }
 
 void Scheduler::Draw(bool force) {
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = Clock::now();
   if (tty_) {
     if (force || now - last_draw_ > std::chrono::milliseconds(500)) {
       std::cerr << '\r' << ProgressText() << "\x1b[K" << std::flush;
@@ -381,30 +403,56 @@ void Scheduler::StartRuns(int stop) {
       held_.push_back(i);
       continue;
     }
+    PrepareUpTo(i + 1);
     const bool resume = f.FindCheckpoint(RunFolder::kLatest).has_value();
     std::vector<std::string> argv = {"spotter", "__sweep-run", f.dir().string(), shard_name_};
     argv.insert(argv.end(), plugin_args_.begin(), plugin_args_.end());
     const pid_t pid = Spawn(argv, child_env_, f.LogFile());
-    children_.push_back({pid, i, std::chrono::steady_clock::now(), resume});
+    children_.push_back({pid, i, Clock::now(), resume, std::nullopt, false});
     state_[i] = State::kRunning;
     if (tty_) Draw(true);
   }
 }
 
-void Scheduler::Finish(std::size_t i, int code, double secs, bool resumed, int stop) {
+void Scheduler::EnforceTimeouts() {
+  // --run-timeout: SIGTERM (the run checkpoints and exits), SIGKILL after the grace period.
+  if (o_.run_timeout <= 0) return;
+  const auto now = Clock::now();
+  for (auto& c : children_) {
+    if (!c.stopped && std::chrono::duration<double>(now - c.start).count() > o_.run_timeout) {
+      ::kill(c.pid, SIGTERM);
+      c.stopped = now;
+      Say("sweep: " + Describe(c.run) + " ran past --run-timeout " + FormatDouble(o_.run_timeout) +
+          " s: stopping it (SIGTERM, then SIGKILL after " + std::to_string(kTimeoutGrace.count()) +
+          " s)");
+    } else if (c.stopped && !c.killed && now - *c.stopped > kTimeoutGrace) {
+      ::kill(c.pid, SIGKILL);
+      c.killed = true;
+    }
+  }
+}
+
+void Scheduler::Finish(const Child& child, int code, double secs, int stop) {
+  const std::size_t i = child.run;
   const RunFolder f = Folder(i);
   if (code == 0 && f.IsDone()) {
     state_[i] = State::kDone;
     ++finished_now_;
-    resumed_ += resumed ? 1 : 0;
+    resumed_ += child.resumed ? 1 : 0;
     seconds_sum_ += secs;
     ++seconds_n_;
-    if (!tty_) Say(ProgressText() + "  (finished " + Describe(i) + " in " + Clock(secs) + ")");
+    if (!tty_) Say(ProgressText() + "  (finished " + Describe(i) + " in " + ClockText(secs) + ")");
   } else if (code == kLockedExit) {
     state_[i] = State::kHeld;
     held_.push_back(i);
   } else if (stop != 0 && code > 128) {
     state_[i] = State::kPending;  // stopped by our signal: resumable
+  } else if (child.stopped) {
+    state_[i] = State::kTimedOut;
+    ++timed_out_;
+    Say("sweep: TIMED OUT " + Describe(i) + " after " + ClockText(secs) + " (--run-timeout " +
+        FormatDouble(o_.run_timeout) + " s, " + (child.killed ? "killed" : "checkpointed") +
+        "); the next sweep resumes it (log: " + f.LogFile().string() + ")");
   } else {
     state_[i] = State::kFailed;
     ++failed_;
@@ -421,10 +469,9 @@ void Scheduler::Reap(int stop) {
       ++it;
       continue;
     }
-    const double secs =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
+    const double secs = std::chrono::duration<double>(Clock::now() - it->start).count();
     const int code = rc < 0 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    Finish(it->run, code, secs, it->resumed, stop);
+    Finish(*it, code, secs, stop);
     it = children_.erase(it);
     if (tty_) Draw(true);
   }
@@ -432,7 +479,7 @@ void Scheduler::Reap(int stop) {
 
 void Scheduler::CheckHeld() {
   // Runs held by other processes: taken back when their lock goes.
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = Clock::now();
   if (held_.empty() || now - last_held_check_ < std::chrono::seconds(1)) return;
   last_held_check_ = now;
   for (auto it = held_.begin(); it != held_.end();) {
@@ -475,11 +522,20 @@ int Scheduler::Execute() {
           " running runs at their next step (they stay resumable)");
     }
     StartRuns(stop);
+    EnforceTimeouts();
     Reap(stop);
     CheckHeld();
-    if (children_.empty() && (queue_.empty() || stop != 0) && (held_.empty() || stop != 0)) break;
+    const bool prepared = prepared_ == mine_.size() || stop != 0;
+    if (children_.empty() && (queue_.empty() || stop != 0) && (held_.empty() || stop != 0) &&
+        prepared) {
+      break;
+    }
     Draw(false);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (prepared) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    } else {
+      PrepareFor(std::chrono::milliseconds(50));  // the folders of the runs to come
+    }
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -493,13 +549,14 @@ int Scheduler::Summarize(int done_before) const {
   std::cout << "sweep " << o_.out << ": slice " << shard_name_ << " of " << sweep_.run_count()
             << " runs: " << Count(State::kDone) << "/" << mine_.size() << " complete ("
             << done_before << " finished earlier, " << finished_now_ << " now, " << resumed_
-            << " of them resumed), " << failed_ << " failed"
-            << (stop != 0 ? ", stopped by signal" : "") << '\n';
+            << " of them resumed), " << failed_ << " failed";
+  if (timed_out_ > 0) std::cout << ", " << timed_out_ << " timed out (rerun to resume them)";
+  std::cout << (stop != 0 ? ", stopped by signal" : "") << '\n';
   if (stop != 0) {
     std::cerr << "sweep: stopped; run the same command again to resume\n";
     return 128 + stop;
   }
-  return failed_ > 0 ? 1 : 0;
+  return failed_ > 0 || timed_out_ > 0 ? 1 : 0;
 }
 
 void ListRuns(const SweepFile& sweep, const Slice& slice) {
@@ -511,10 +568,7 @@ void ListRuns(const SweepFile& sweep, const Slice& slice) {
   }
 }
 
-}  // namespace
-
-int RunSweep(const std::vector<std::string>& args) {
-  SweepOptions o;
+po::options_description SweepDescription(SweepOptions& o, std::int64_t& max_runs) {
   po::options_description desc("options");
   desc.add_options()("file", po::value(&o.file), "sweep file (positional)")(
       "jobs,j", po::value(&o.jobs)->default_value(1), "runs at a time, each its own process")(
@@ -523,23 +577,54 @@ int RunSweep(const std::vector<std::string>& args) {
       "out", po::value(&o.out), "output folder (default sweeps/NAME, NAME the file's stem)")(
       "seeds", po::value(&o.seeds_text),
       "seeds instead of the file's sweep.seeds: a count N (seeds 1..N) or a list such as 11,12")(
+      "run-timeout", po::value(&o.run_timeout),
+      "SECONDS a run attempt may take; then it is stopped (SIGTERM: it checkpoints; SIGKILL 30 s "
+      "later), reported as timed out, and resumed by the next sweep")(
+      "max-runs", po::value(&max_runs),
+      "the most runs the grid may have (default: the file's sweep.max_runs, else 100000)")(
       "list", po::bool_switch(&o.list),
       "print the runs in order (index, shard, env, id, seed, setting) and exit");
   AddCommonOptions(desc, o.common);
+  return desc;
+}
+
+/// The options' ranges. @throws UsageError.
+void CheckOptions(const SweepOptions& o, const po::variables_map& vm, std::int64_t max_runs) {
+  if (o.file.empty()) throw UsageError("no sweep file given; usage: spotter sweep FILE.yaml");
+  if (o.jobs < 1 || o.jobs > 1024) {
+    throw UsageError("--jobs " + std::to_string(o.jobs) + " is out of range; allowed: 1 to 1024");
+  }
+  constexpr double kYear = 365.0 * 24 * 3600;
+  if (vm.count("run-timeout") && !(o.run_timeout > 0 && o.run_timeout <= kYear)) {
+    throw UsageError("--run-timeout " + FormatDouble(o.run_timeout) +
+                     " is out of range; allowed: seconds more than 0, at most " +
+                     FormatDouble(kYear) + " (a year)");
+  }
+  if (vm.count("max-runs") && max_runs < 1) {
+    throw UsageError("--max-runs " + std::to_string(max_runs) +
+                     " is out of range; allowed: 1 or more runs");
+  }
+}
+
+}  // namespace
+
+int RunSweep(const std::vector<std::string>& args) {
+  SweepOptions o;
+  std::int64_t max_runs = 0;
+  const po::options_description desc = SweepDescription(o, max_runs);
   po::positional_options_description positional;
   positional.add("file", 1);
   po::variables_map vm;
   if (Parse(args, desc,
             "usage: spotter sweep FILE.yaml [--jobs N] [--shard I/N] [--out DIR] [--seeds N] "
-            "[--list]",
+            "[--run-timeout SECONDS] [--max-runs N] [--list]",
             vm, &positional)) {
     return 0;
   }
-  if (o.file.empty()) throw UsageError("no sweep file given; usage: spotter sweep FILE.yaml");
-  if (o.jobs < 1 || o.jobs > 1024) {
-    throw UsageError("--jobs " + std::to_string(o.jobs) + " is out of range; allowed: 1 to 1024");
-  }
-  SweepFile sweep = sweep::LoadSweepFile(o.file);
+  CheckOptions(o, vm, max_runs);
+  std::optional<std::size_t> cap;
+  if (vm.count("max-runs")) cap = static_cast<std::size_t>(max_runs);
+  SweepFile sweep = sweep::LoadSweepFile(o.file, cap);
   if (vm.count("seeds")) sweep::SetSeeds(sweep, o.seeds_text, "--seeds");
   if (o.out.empty()) o.out = "sweeps/" + fs::path(o.file).stem().string();
   MpiSession mpi;
@@ -551,7 +636,6 @@ int RunSweep(const std::vector<std::string>& args) {
   auto registry = LoadRegistry(o.common, std::cerr);
   Validate(*registry, sweep);
   Scheduler scheduler(sweep, o, slice);
-  scheduler.PrepareFolders();
   scheduler.Announce();
   return scheduler.Execute();
 }

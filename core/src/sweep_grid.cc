@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -14,6 +13,7 @@
 
 #include "spotter/error.h"
 #include "spotter/format.h"
+#include "spotter/io.h"
 #include "spotter/statistics.h"
 
 namespace spotter::sweep {
@@ -134,17 +134,30 @@ std::vector<Run> AllRuns(const SweepFile& s) {
   return runs;
 }
 
-SweepFile LoadSweepFile(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw UsageError("sweep file '" + file.string() + "': cannot read the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  SweepFile s = ParseSweepText(text.str(), file.string());
+SweepFile LoadSweepFile(const std::filesystem::path& file, std::optional<std::size_t> max_runs) {
+  const std::string text = ReadTextFile(file, "sweep file '" + file.string() + "'");
+  SweepFile s = ParseSweepText(text, file.string(), max_runs);
   s.path = file;
   return s;
 }
 
 namespace {
+
+void CheckRunCount(const SweepFile& s, std::size_t settings, const std::string& where) {
+  // Saturating: a grid's size can overflow before its product is known.
+  const std::size_t most = std::numeric_limits<std::size_t>::max();
+  const std::size_t seeds = s.seeds.size();
+  const bool overflow = settings == most || (seeds != 0 && settings > most / seeds);
+  const std::size_t runs = overflow ? most : settings * seeds;
+  if (!overflow && runs <= s.max_runs) return;
+  auto count = [&](std::size_t n) {
+    return n == most ? "more than " + std::to_string(most - 1) : std::to_string(n);
+  };
+  throw UsageError(where + ": the grid has " + count(settings) + " settings x " +
+                   std::to_string(seeds) + " seeds = " + count(runs) + " runs; allowed: at most " +
+                   std::to_string(s.max_runs) +
+                   " (raise it with sweep.max_runs in the file or --max-runs N)");
+}
 
 /// One key of a grid block with its values (one value: fixed within the block).
 struct Axis {
@@ -153,15 +166,32 @@ struct Axis {
 };
 using Block = std::vector<Axis>;
 
+std::size_t ReadMaxRuns(const YAML::Node& node, const std::string& who) {
+  const std::string t = Scalar(node, who);
+  std::size_t v = 0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || v < 1) {
+    throw UsageError(who + " = '" + t + "' is not allowed; give a whole number of runs >= 1");
+  }
+  return v;
+}
+
 /// The `sweep:` section's seeds, threshold and grid node.
 void ReadSweepSection(SweepFile& s, const YAML::Node& sweep, const std::string& where,
                       YAML::Node& grid) {
   if (!sweep.IsMap()) throw UsageError(where + ": 'sweep' must be a mapping");
   bool have_seeds = false;
+  std::set<std::string> seen;
   for (const auto& item : sweep) {
     const std::string key = Dashed(item.first.as<std::string>());
-    const std::string who = where + ": 'sweep." + key + "'";
-    if (key == "seeds") {
+    const std::string who = where + ": 'sweep." + item.first.as<std::string>() + "'";
+    if (!seen.insert(key).second) {
+      throw UsageError(where + ": key 'sweep." + item.first.as<std::string>() +
+                       "' is given twice (give each key once)");
+    }
+    if (key == "max-runs") {
+      if (!s.max_runs_from_command_line) s.max_runs = ReadMaxRuns(item.second, who);
+    } else if (key == "seeds") {
       s.seeds = ReadSeeds(item.second, who);
       have_seeds = true;
     } else if (key == "threshold") {
@@ -176,10 +206,22 @@ void ReadSweepSection(SweepFile& s, const YAML::Node& sweep, const std::string& 
       grid = item.second;
     } else {
       throw UsageError(where + ": unknown key 'sweep." + item.first.as<std::string>() +
-                       "'; allowed: seeds, threshold, grid");
+                       "'; allowed: seeds, threshold, grid, max_runs");
     }
   }
   if (!have_seeds) throw UsageError(where + ": 'sweep.seeds' is required (a count or a list)");
+}
+
+/// How many settings `blocks` make (saturating at the largest size_t).
+std::size_t SettingCount(const std::vector<Block>& blocks) {
+  const std::size_t most = std::numeric_limits<std::size_t>::max();
+  std::size_t total = 0;
+  for (const Block& axes : blocks) {
+    std::size_t n = 1;
+    for (const auto& a : axes) n = a.values.size() > most / n ? most : n * a.values.size();
+    total = total > most - n ? most : total + n;
+  }
+  return total;
 }
 
 Axis ReadAxis(const std::string& key, const YAML::Node& node, const std::string& kwho) {
@@ -304,7 +346,8 @@ void AddSettings(SweepFile& s, const std::vector<Block>& blocks, const std::stri
 
 }  // namespace
 
-SweepFile ParseSweepText(const std::string& text, const std::string& name) {
+SweepFile ParseSweepText(const std::string& text, const std::string& name,
+                         std::optional<std::size_t> max_runs) {
   const std::string where = "sweep file '" + name + "'";
   // The base configuration: the train grammar, with the train defaults written in, so that the
   // hash names what actually runs.
@@ -315,8 +358,15 @@ SweepFile ParseSweepText(const std::string& text, const std::string& name) {
   const YAML::Node root = YAML::Load(text);  // parsed once already: it loads
   if (!root["sweep"]) throw UsageError(where + ": no 'sweep' section (it needs at least 'seeds')");
   YAML::Node grid;
+  if (max_runs) {
+    if (*max_runs < 1) throw UsageError("--max-runs 0 is not allowed; give 1 or more runs");
+    s.max_runs = *max_runs;
+    s.max_runs_from_command_line = true;
+  }
   ReadSweepSection(s, root["sweep"], where, grid);
-  AddSettings(s, ReadBlocks(grid, where), where);
+  const std::vector<Block> blocks = ReadBlocks(grid, where);
+  CheckRunCount(s, SettingCount(blocks), where);  // before a setting is made
+  AddSettings(s, blocks, where);
   return s;
 }
 
@@ -329,6 +379,8 @@ void SetSeeds(SweepFile& s, const std::string& text, const std::string& who) {
     node = YAML::Node(text);
   }
   s.seeds = ReadSeeds(node, who);
+  CheckRunCount(s, s.settings.size(),
+                "sweep file '" + s.path.string() + "' with " + who + " " + text);
 }
 
 Shard ParseShard(const std::string& text, const std::string& who) {

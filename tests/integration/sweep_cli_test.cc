@@ -291,6 +291,111 @@ TEST(Sweep, BadInputIsOneLineAndExitTwo) {
   EXPECT_THAT(o.err, HasSubstr("holds no sweep runs"));
 }
 
+/// Starts `spotter ARGV...` with stdout and stderr to files in `dir`; its pid.
+pid_t StartSpotter(const std::vector<std::string>& args, const fs::path& dir) {
+  std::vector<std::string> argv = {SPOTTER_CLI};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> a;
+  for (auto& s : argv) a.push_back(s.data());
+  a.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, (dir / "spawned.out").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, (dir / "spawned.err").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, a.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+TEST(Sweep, ABigSliceStartsAtOnceAndWritesItsFoldersAsItGoes) {
+  // 2 settings x 10000 seeds: the first run starts within seconds, not after 20000 folders.
+  const fs::path dir = Fresh("big-slice");
+  Write(dir / "big.yaml",
+        "env: cartpole\nagent: random\nsteps: 200\neval-every: 100\neval-episodes: 1\n"
+        "sweep:\n  seeds: 10000\n  grid:\n    - boundary: none\n    - env.max_episode_steps: 50\n");
+  const fs::path out = dir / "out";
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid =
+      StartSpotter({"sweep", (dir / "big.yaml").string(), "--out", out.string()}, dir);
+  ASSERT_GT(pid, 0);
+  auto started = [&] {
+    if (!fs::exists(out)) return false;
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+      if (e.path().filename() == "attempts.log") return true;
+    }
+    return false;
+  };
+  const auto deadline = start + std::chrono::seconds(20);
+  while (!started() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const bool in_time = started();
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(in_time) << "no run started within 20 s: " << Slurp(dir / "spawned.err");
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << Slurp(dir / "spawned.err");
+  // Every run that started has its settings.json and run.yaml, written before it started.
+  for (const auto& [id, run] : RunFolders(out)) {
+    EXPECT_TRUE(fs::exists(run / "run.yaml")) << run;
+  }
+}
+
+TEST(Sweep, MaxRunsFromTheCommandLineIsOneLine) {
+  const fs::path dir = Fresh("max-runs");
+  Write(dir / "tiny.yaml", TinySweep(2000));
+  auto o = Spotter("sweep '" + (dir / "tiny.yaml").string() + "' --list --max-runs 5");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(Lines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("the grid has 3 settings x 2 seeds = 6 runs; allowed: at most 5"));
+  o = Spotter("sweep '" + (dir / "tiny.yaml").string() + "' --list --max-runs 6");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(SplitLines(o.out).size(), 6u);
+  o = Spotter("sweep '" + (dir / "tiny.yaml").string() + "' --list --max-runs 0");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.err, HasSubstr("--max-runs 0 is out of range; allowed: 1 or more runs"));
+  o = Spotter("sweep '" + (dir / "tiny.yaml").string() + "' --run-timeout 0");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_THAT(o.err, HasSubstr("--run-timeout 0 is out of range; allowed: seconds more than 0"));
+}
+
+TEST(Sweep, ARunPastItsTimeoutIsStoppedReportedAndResumedNextTime) {
+  const fs::path dir = Fresh("timeout");
+  // One run far longer than the timeout.
+  Write(dir / "slow.yaml",
+        "env: cartpole\nagent: random\nsteps: 100000000\neval-every: 1000000\n"
+        "eval-episodes: 1\ncheckpoint-every: 1000000\nsweep:\n  seeds: 1\n");
+  const fs::path out = dir / "out";
+  const std::string cmd =
+      "sweep '" + (dir / "slow.yaml").string() + "' --out '" + out.string() + "' --run-timeout 3";
+  const auto start = std::chrono::steady_clock::now();
+  auto o = Spotter(cmd);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(60));
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("ran past --run-timeout 3 s: stopping it (SIGTERM, then SIGKILL "
+                               "after 30 s)"));
+  EXPECT_THAT(o.err, HasSubstr("sweep: TIMED OUT cartpole/"));
+  EXPECT_THAT(o.err, HasSubstr("(--run-timeout 3 s, checkpointed); the next sweep resumes it"));
+  EXPECT_THAT(o.out, HasSubstr("0/1 complete"));
+  EXPECT_THAT(o.out, HasSubstr("1 timed out (rerun to resume them)"));
+  const auto runs = RunFolders(out);
+  ASSERT_EQ(runs.size(), 1u);
+  const fs::path run = runs.begin()->second;
+  EXPECT_FALSE(fs::exists(run / "DONE"));
+  EXPECT_TRUE(fs::exists(run / "checkpoints" / "latest")) << Slurp(run / "train.log");
+  // The next sweep takes it up again from its checkpoint.
+  o = Spotter(cmd);
+  EXPECT_EQ(o.code, 1) << o.err;
+  const auto attempts = Attempts(run);
+  ASSERT_EQ(attempts.size(), 2u);
+  EXPECT_THAT(attempts[0], ::testing::StartsWith("start "));
+  EXPECT_THAT(attempts[1], ::testing::StartsWith("resume "));
+}
+
 /// A synthetic run folder: settings.json, config.json (its setting: the limit of the ring, the
 /// seed), DONE, summary.json, eval.csv, episodes.csv.
 void FakeRun(const fs::path& root, const std::string& setting, const std::string& setting_id,

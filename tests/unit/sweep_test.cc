@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -304,6 +305,69 @@ TEST(SweepGrid, BadFilesSayWhatIsWrong) {
   EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 1\nsweep:\n  seeds: 1\n  grid:\n"
                       "    - boundary.limit: [6, 6.0]\n"),
               HasSubstr("lists '6' twice"));
+}
+
+/// A grid of `axes` keys with `values` values each: values^axes settings from a few lines.
+std::string HugeGrid(int axes, int values, const std::string& extra = "") {
+  std::string text = "env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 2\n" + extra +
+                     "  grid:\n    - env.k0: [";
+  for (int a = 0; a < axes; ++a) {
+    if (a > 0) text += "\n      env.k" + std::to_string(a) + ": [";
+    for (int v = 0; v < values; ++v) text += (v ? ", " : "") + std::to_string(v);
+    text += "]";
+  }
+  return text + "\n";
+}
+
+TEST(SweepLimits, AGridPastTheCapIsRefusedBeforeItIsMade) {
+  // 10^9 settings x 2 seeds: refused at once, naming the size, without a setting allocated.
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THAT(ErrorOf(HugeGrid(9, 10)),
+              HasSubstr("sweep file 'f.yaml': the grid has 1000000000 settings x 2 seeds = "
+                        "2000000000 runs; allowed: at most 100000 (raise it with "
+                        "sweep.max_runs in the file or --max-runs N)"));
+  // A product past 2^64 does not wrap around.
+  EXPECT_THAT(ErrorOf(HugeGrid(21, 10)),
+              HasSubstr("the grid has more than 18446744073709551614 settings x 2 seeds"));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  // The file's own cap, and the command line's over it.
+  EXPECT_THAT(ErrorOf(HugeGrid(2, 3, "  max_runs: 10\n")),
+              HasSubstr("9 settings x 2 seeds = 18 runs; allowed: at most 10"));
+  EXPECT_EQ(ParseSweepText(HugeGrid(2, 3, "  max_runs: 18\n"), "f.yaml").run_count(), 18u);
+  EXPECT_EQ(ParseSweepText(HugeGrid(2, 3, "  max_runs: 10\n"), "f.yaml", 18).run_count(), 18u);
+  try {
+    ParseSweepText(HugeGrid(2, 3), "f.yaml", 17);
+    ADD_FAILURE() << "a grid past --max-runs was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("= 18 runs; allowed: at most 17"));
+  }
+  EXPECT_THAT(ErrorOf(HugeGrid(2, 3, "  max_runs: 0\n")),
+              HasSubstr("'sweep.max_runs' = '0' is not allowed; give a whole number of runs >= 1"));
+  // More seeds from the command line are held to the same cap.
+  SweepFile s = ParseSweepText(HugeGrid(2, 3, "  max_runs: 30\n"), "f.yaml");
+  try {
+    SetSeeds(s, "4", "--seeds");
+    ADD_FAILURE() << "--seeds past the cap was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("with --seeds 4: the grid has 9 settings x 4 seeds = 36 runs; "
+                                    "allowed: at most 30"));
+  }
+}
+
+TEST(SweepLimits, ADuplicateKeyIsRefusedAtEveryLevel) {
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsteps: 20\nsweep:\n  seeds: 1\n"),
+              HasSubstr("sweep file 'f.yaml': key 'steps' is given twice"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 1\n"
+                      "sweep:\n  seeds: 2\n"),
+              HasSubstr("sweep file 'f.yaml': key 'sweep' is given twice"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 1\n  seeds: 2\n"),
+              HasSubstr("sweep file 'f.yaml': key 'sweep.seeds' is given twice"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nset:\n  env.a: 1\n  env.a: 2\n"
+                      "sweep:\n  seeds: 1\n"),
+              HasSubstr("sweep file 'f.yaml': 'set': 'env.a' is given twice"));
+  EXPECT_THAT(ErrorOf("env: cartpole\nagent: random\nsteps: 10\nsweep:\n  seeds: 1\n  grid:\n"
+                      "    - env.a: [1, 2]\n      env.a: 3\n"),
+              HasSubstr("'env.a' is given twice"));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 //   sweep:
 //     seeds: 10                  # seeds 1..10, or a list such as [1, 2, 7]
 //     threshold: 475             # optional: the report's threshold for this file's runs
+//     max_runs: 200000           # optional: the most runs the grid may have (kDefaultMaxRuns)
 //     grid:                      # optional: without it, the base configuration alone
 //       - boundary: none         # a block; `boundary: none` is the baseline without boundary
 //       - boundary: ring-angle   # scalar values are fixed within the block,
@@ -59,11 +60,18 @@ struct Run {
   std::string id;  ///< Hash of the configuration with the seed: the folder name.
 };
 
+/// The most runs (settings x seeds) a grid may have unless its file's sweep.max_runs or the
+/// command line's --max-runs says otherwise; a larger grid is refused before any setting is
+/// made, naming its size.
+inline constexpr std::size_t kDefaultMaxRuns = 100000;
+
 struct SweepFile {
   std::filesystem::path path;
   ResolvedConfig base;
   std::vector<std::uint64_t> seeds;
   std::optional<double> threshold;
+  std::size_t max_runs = kDefaultMaxRuns;  ///< --max-runs, else sweep.max_runs, else the default.
+  bool max_runs_from_command_line = false;
   std::vector<Setting> settings;
 
   /// The runs, enumerated on demand: run i has seed seeds[i / settings] and setting
@@ -74,14 +82,18 @@ struct SweepFile {
 /// Every run, in order (materialized: for small grids and tests).
 SPOTTER_API std::vector<Run> AllRuns(const SweepFile& s);
 
-/// Reads and enumerates a sweep file. @throws ParamError naming the file, the key and what
-/// is allowed.
-SPOTTER_API SweepFile LoadSweepFile(const std::filesystem::path& file);
+/// Reads and enumerates a sweep file; `max_runs` (the command line's) replaces the file's
+/// sweep.max_runs. Every key at most once, at every level. @throws ParamError naming the file,
+/// the key and what is allowed, and a grid of more than max_runs runs, naming its size.
+SPOTTER_API SweepFile LoadSweepFile(const std::filesystem::path& file,
+                                    std::optional<std::size_t> max_runs = std::nullopt);
 /// The same, from YAML text (`name` is used in messages).
-SPOTTER_API SweepFile ParseSweepText(const std::string& text, const std::string& name);
+SPOTTER_API SweepFile ParseSweepText(const std::string& text, const std::string& name,
+                                     std::optional<std::size_t> max_runs = std::nullopt);
 /// Replaces the file's seeds with `text` (`spotter sweep --seeds`: a count N for seeds 1..N or a
 /// comma list such as "11,12,13") and enumerates the runs again. A run keeps its id whatever the
-/// seed list, so seeds added to a finished sweep run alone. @throws ParamError.
+/// seed list, so seeds added to a finished sweep run alone. @throws ParamError, also when the
+/// grid then has more than max_runs runs.
 SPOTTER_API void SetSeeds(SweepFile& s, const std::string& text, const std::string& who = "seeds");
 
 /// The canonical serialization that is hashed: JSON with sorted keys, every value a string.
