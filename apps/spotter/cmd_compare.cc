@@ -102,6 +102,7 @@ int RunCompare(const std::vector<std::string>& args) {
   const Experiment x =
       LoadRunExperiment(std::vector<std::filesystem::path>(runs.begin(), runs.end()), options);
 
+  for (const auto& w : x.warnings) std::cerr << "spotter compare: warning: " << w << '\n';
   std::size_t width = 12;
   for (const auto& g : x.groups) width = std::max(width, g.label.size());
   PrintDiffering(x);

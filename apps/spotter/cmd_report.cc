@@ -217,8 +217,13 @@ std::string MarkdownIntro(const Experiment& x, const std::vector<std::string>& d
   md << ". Runs: " << x.Complete() << " complete, " << x.Incomplete()
      << " not complete (left out of the statistics)";
   if (x.duplicates > 0) md << ", " << x.duplicates << " found twice (counted once)";
-  md << ".\n\n"
-     << "Each cell is the median over seeds with a 95% percentile bootstrap interval ("
+  md << ".\n\n";
+  if (!x.warnings.empty()) {
+    md << "Warnings:\n\n";
+    for (const auto& w : x.warnings) md << "- " << w << '\n';
+    md << '\n';
+  }
+  md << "Each cell is the median over seeds with a 95% percentile bootstrap interval ("
      << kBootstrapResamples
      << " resamples of the seeds, fixed seed). Steps to threshold: the first evaluation "
         "(deterministic, without boundary) whose mean return reaches the threshold; a run that "
@@ -321,6 +326,7 @@ int RunReport(const std::vector<std::string>& args) {
             << x.Incomplete() << " not complete; report.md, report.csv";
   for (const auto& [env, f] : figures) std::cout << ", " << f;
   std::cout << '\n';
+  for (const auto& w : x.warnings) std::cerr << "spotter report: warning: " << w << '\n';
   for (const auto& p : problems) std::cerr << "spotter report: figure not drawn: " << p << '\n';
   return problems.empty() ? 0 : 1;
 }

@@ -50,8 +50,23 @@ std::string SettingId(const SettingMap& s) {
   return Hex(Fnv1a64(text));
 }
 
-/// Reads what the statistics need; the folder must be a finished run.
-void ReadResults(ExperimentRun& r) {
+/// Leaves out the evaluation rows whose mean return is not a finite number (inf, nan): they
+/// reach no threshold and have no place on a curve. The warning, if any were.
+std::optional<std::string> DropNonFinite(ExperimentRun& r) {
+  const std::size_t rows = r.eval.size();
+  r.eval.erase(std::remove_if(r.eval.begin(), r.eval.end(),
+                              [](const EvalRow& e) { return !std::isfinite(e.mean_return); }),
+               r.eval.end());
+  const std::size_t dropped = rows - r.eval.size();
+  if (dropped == 0) return std::nullopt;
+  return "'" + r.dir.string() + "': " + std::to_string(dropped) + " of " + std::to_string(rows) +
+         " evaluation rows have a mean return that is not a finite number (inf or nan); they "
+         "are left out and reach no threshold";
+}
+
+/// Reads what the statistics need; the folder must be a finished run. A run without a finite
+/// evaluation row is not complete: nothing of it enters the statistics.
+void ReadResults(ExperimentRun& r, std::vector<std::string>& warnings) {
   const RunFolder folder(r.dir);
   folder.RequireRun();
   r.summary = folder.ReadSummary();
@@ -60,7 +75,12 @@ void ReadResults(ExperimentRun& r) {
   r.env = r.record.env.name;
   r.eval = folder.ReadEval();
   r.episodes = folder.ReadEpisodes();
-  r.complete = true;
+  if (auto w = DropNonFinite(r)) warnings.push_back(std::move(*w));
+  r.complete = !r.eval.empty();
+  if (!r.complete) {
+    warnings.push_back("'" + r.dir.string() +
+                       "': finished but has no evaluation rows; counted as not complete");
+  }
 }
 
 /// The group of a complete run's setting, made on first sight.
@@ -200,7 +220,7 @@ void FindSweepRuns(Experiment& x, const std::vector<fs::path>& dirs) {
         continue;
       }
       r->env = r->sweep->env;
-      if (folder.IsDone()) ReadResults(*r);
+      if (folder.IsDone()) ReadResults(*r, x.warnings);
       x.runs.push_back(std::move(r));
     }
   }
@@ -327,7 +347,11 @@ Experiment LoadRunExperiment(const std::vector<fs::path>& dirs, const CompareOpt
   for (const auto& dir : dirs) {
     auto r = std::make_unique<ExperimentRun>();
     r->dir = dir;
-    ReadResults(*r);
+    ReadResults(*r, x.warnings);
+    if (!r->complete) {
+      throw ParamError("'" + dir.string() +
+                       "' has no evaluation rows with a finite mean return; nothing to compare");
+    }
     GroupOf(x, index, *r).runs.push_back(r.get());
     x.runs.push_back(std::move(r));
   }

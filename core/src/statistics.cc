@@ -52,7 +52,8 @@ RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
   RunMetrics m;
   m.auc = m.final_return = m.contacts_early = m.contacts_late = kNaN;
   for (const auto& e : eval) {
-    if (e.mean_return >= threshold) {
+    // inf and nan are no returns: they never reach a threshold.
+    if (std::isfinite(e.mean_return) && e.mean_return >= threshold) {
       m.steps_to_threshold = static_cast<double>(e.step);
       break;
     }

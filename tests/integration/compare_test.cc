@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "cli_util.h"
 
 namespace {
@@ -115,6 +117,46 @@ TEST(Compare, FoldersThatAreNotFinishedRunsAreOneLine) {
               HasSubstr("'" + unfinished.string() + "' is not a finished run (no summary.json)"));
   o = Spotter("compare");
   EXPECT_EQ(o.code, 2);
+}
+
+/// A copy of a finished run whose `file` holds `text`.
+fs::path CopyWith(const std::string& name, const std::string& file, const std::string& text) {
+  const fs::path copy = Scratch() / "compare" / name;
+  fs::remove_all(copy);
+  fs::copy(PoleRing(), copy, fs::copy_options::recursive);
+  std::ofstream(copy / file) << text;
+  return copy;
+}
+
+TEST(Compare, ACorruptSummaryIsOneLineNamingTheFile) {
+  for (const std::string& text : {std::string("{\"steps\": 2000,\n  \"wall"),
+                                  std::string("{\"steps\": \"many\"}\n"), std::string("")}) {
+    const fs::path run = CopyWith("corrupt", "summary.json", text);
+    const auto o = Spotter("compare " + Quote(run));
+    EXPECT_NE(o.code, 0) << text;
+    EXPECT_EQ(Lines(o.err), 1) << o.err;
+    EXPECT_THAT(o.err, HasSubstr("'" + (run / "summary.json").string() + "'")) << text;
+  }
+}
+
+TEST(Compare, NonFiniteEvaluationReturnsReachNoThresholdAndAreWarnedAbout) {
+  // An inf row would otherwise be the first to reach any threshold.
+  const fs::path run = CopyWith("inf", "eval.csv",
+                                "step,mean_return,std_return,episodes,mean_length\n"
+                                "1000,inf,0,2,10\n2000,nan,0,2,10\n");
+  auto o = Spotter("compare " + Quote(run) + " --threshold 100");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("'" + run.string() +
+                               "' has no evaluation rows with a finite mean return; nothing to "
+                               "compare"));
+  const fs::path some = CopyWith("some-inf", "eval.csv",
+                                 "step,mean_return,std_return,episodes,mean_length\n"
+                                 "1000,inf,0,2,10\n2000,20,0,2,10\n");
+  o = Spotter("compare " + Quote(some) + " --threshold 100");
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("1 of 2 evaluation rows have a mean return that is not a finite "
+                               "number (inf or nan); they are left out and reach no threshold"));
+  EXPECT_THAT(o.out, HasSubstr("(0/1 seeds reached it"));
 }
 
 }  // namespace

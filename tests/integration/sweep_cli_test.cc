@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -553,6 +554,35 @@ TEST(Sweep, TwoMpiRanksSplitTheGrid) {
   }
   EXPECT_EQ(shards.size(), 2u);
 #endif
+}
+
+TEST(Report, ARunWithoutEvaluationIsNotCompleteAndNonFiniteReturnsReachNothing) {
+  const fs::path dir = Fresh("report-odd");
+  const double inf = std::numeric_limits<double>::infinity();
+  // Seed 1's inf row at 1000 would be the first to reach 475; it reaches at 2000.
+  FakeRun(dir, "no boundary", "base", 0, true, 1, {{1000, inf}, {2000, 500}}, {{100, 0}});
+  FakeRun(dir, "no boundary", "base", 0, true, 2, {{1000, 100}, {2000, 480}}, {{100, 0}});
+  // Finished, but not one evaluation row: counted as not complete, out of every statistic.
+  FakeRun(dir, "no boundary", "base", 0, true, 3, {}, {{100, 0}});
+  const fs::path out = dir / "out";
+  const auto o = Spotter("report '" + dir.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const auto csv = SplitLines(Slurp(out / "report.csv"));
+  ASSERT_EQ(csv.size(), 2u);
+  // seeds 2, incomplete 1, reached 2, steps median 2000 [2000, 2000]; final 490 [480, 500].
+  EXPECT_THAT(csv[1], ::testing::StartsWith(
+                          "\"cartpole\",\"no boundary\",base,1,2,1,2,475,2000,2000,2000,,,,\"\","));
+  EXPECT_THAT(csv[1], HasSubstr(",490,480,500,"));
+  EXPECT_THAT(o.out, HasSubstr("2 complete runs, 1 not complete"));
+  const fs::path seed1 = dir / "cartpole" / "base-s1", seed3 = dir / "cartpole" / "base-s3";
+  EXPECT_THAT(o.err, HasSubstr("spotter report: warning: '" + seed1.string() +
+                               "': 1 of 2 evaluation rows have a mean return that is not a "
+                               "finite number (inf or nan); they are left out"));
+  EXPECT_THAT(o.err, HasSubstr("spotter report: warning: '" + seed3.string() +
+                               "': finished but has no evaluation rows; counted as not complete"));
+  const std::string md = Slurp(out / "report.md");
+  EXPECT_THAT(md, HasSubstr("Warnings:"));
+  EXPECT_THAT(md, HasSubstr("| no boundary | 2 (+1 not complete) | 2/2 | 2000 [2000, 2000] |"));
 }
 
 }  // namespace

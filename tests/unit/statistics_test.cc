@@ -99,4 +99,15 @@ TEST(Statistics, RunMetricsByHand) {
   EXPECT_TRUE(std::isnan(empty.contacts_early));
 }
 
+TEST(Statistics, ANonFiniteReturnNeverReachesAThreshold) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const RunMetrics m =
+      ComputeRunMetrics({Eval(1000, inf), Eval(2000, nan), Eval(3000, 500)}, {}, 4000, 475);
+  ASSERT_TRUE(m.steps_to_threshold.has_value());
+  EXPECT_EQ(*m.steps_to_threshold, 3000);
+  EXPECT_FALSE(ComputeRunMetrics({Eval(1000, inf)}, {}, 4000, 475).steps_to_threshold);
+  EXPECT_FALSE(ComputeRunMetrics({Eval(1000, inf)}, {}, 4000, inf).steps_to_threshold);
+}
+
 }  // namespace

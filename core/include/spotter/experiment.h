@@ -39,13 +39,14 @@ struct ExperimentRun {
   std::filesystem::path dir;
   std::string env;
   std::optional<SweepRunInfo> sweep;  ///< settings.json, for the runs of a sweep.
-  /// Finished: a sweep run with its DONE marker; every run `spotter compare` is given.
+  /// Finished: a sweep run with its DONE marker; every run `spotter compare` is given. A
+  /// finished run without a finite evaluation row is not complete (Experiment::warnings).
   bool complete = false;
   // Read for complete runs only.
   RunRecord record;
   SettingMap setting;  ///< record.Setting()
   RunSummary summary;
-  std::vector<EvalRow> eval;
+  std::vector<EvalRow> eval;  ///< The rows with a finite mean return.
   std::vector<EpisodeRow> episodes;
 };
 
@@ -94,6 +95,9 @@ struct SPOTTER_API Experiment {
   std::vector<SettingGroup> groups;             ///< By env, then setting index, then label.
   std::map<std::string, Threshold> thresholds;  ///< Per env.
   std::vector<std::string> differing;  ///< compare: the setting keys that differ between groups.
+  /// One line per run read with a problem: evaluation rows left out for a mean return that is
+  /// not finite, a finished run counted as not complete for having no evaluation row.
+  std::vector<std::string> warnings;
 
   int Complete() const;
   int Incomplete() const;
@@ -116,8 +120,8 @@ struct CompareOptions {
   bool mixed = false;
 };
 /// The finished runs `dirs`, grouped by setting, labelled by the keys that differ between the
-/// groups. @throws ParamError naming the folder when it is no run folder or has no summary.json,
-/// and naming the keys when the training differs without `mixed`.
+/// groups. @throws ParamError naming the folder when it is no run folder, has no summary.json or
+/// no finite evaluation row, and naming the keys when the training differs without `mixed`.
 SPOTTER_API Experiment LoadRunExperiment(const std::vector<std::filesystem::path>& dirs,
                                          const CompareOptions& options);
 

@@ -16,7 +16,8 @@ namespace spotter {
 
 /// What the statistics take from one run.
 struct RunMetrics {
-  std::optional<double> steps_to_threshold;  ///< First eval step with mean return >= threshold.
+  /// First eval step whose mean return is finite and >= threshold.
+  std::optional<double> steps_to_threshold;
   double auc = 0;             ///< Trapezoid area under the eval curve / its step span.
   double final_return = 0;    ///< The last eval row's mean return.
   double contacts_early = 0;  ///< Mean contacts per episode, episodes ending in the first 10%.
