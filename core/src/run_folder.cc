@@ -829,7 +829,7 @@ Provenance CurrentProvenance() {
       break;
     }
   }
-  // The PPO kernels' rule (plugins/agents/ppo/gemm.cc): AVX-512 F/DQ/BW/VL, else AVX2 with FMA.
+  // The PPO kernels' rule (plugins/agents/common/gemm.cc): AVX-512 F/DQ/BW/VL, else AVX2 with FMA.
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl")) {
     p.cpu_isa = "avx512";
