@@ -69,18 +69,6 @@ std::string Host() {
   return buf;
 }
 
-std::string ClockText(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
-  const long s = std::lround(seconds);
-  std::ostringstream o;
-  if (s >= 3600)
-    o << s / 3600 << ":" << std::setw(2) << std::setfill('0') << (s % 3600) / 60;
-  else
-    o << s / 60;
-  o << ":" << std::setw(2) << std::setfill('0') << s % 60;
-  return o.str();
-}
-
 std::string LastLine(const fs::path& file) {
   std::ifstream in(file);
   std::string line, last;

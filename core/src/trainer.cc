@@ -30,18 +30,6 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string ClockText(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
-  const auto s = static_cast<long>(seconds + 0.5);
-  std::ostringstream out;
-  if (s >= 3600)
-    out << s / 3600 << ':' << std::setw(2) << std::setfill('0') << (s / 60) % 60;
-  else
-    out << s / 60;
-  out << ':' << std::setw(2) << std::setfill('0') << s % 60;
-  return out.str();
-}
-
 /// What an env handed back, checked on every step (cheap next to the step itself): the
 /// observation's size, and no NaN or infinity in it or in the reward.
 void CheckStep(const std::string& who, const char* call, const Eigen::VectorXd& observation,

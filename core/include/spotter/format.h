@@ -3,6 +3,7 @@
 #pragma once
 
 #include <charconv>
+#include <cmath>
 #include <string>
 
 namespace spotter {
@@ -42,6 +43,15 @@ std::string FormatVector(const Vector& v) {
     AppendDouble(text, static_cast<double>(v[i]));
   }
   return text + "]";
+}
+
+/// A duration for progress lines: "m:ss", or "h:mm:ss" from an hour on; "--:--" when unknown.
+inline std::string ClockText(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+  const long s = std::lround(seconds);
+  auto two = [](long v) { return std::string(v < 10 ? "0" : "") + std::to_string(v); };
+  if (s >= 3600) return std::to_string(s / 3600) + ":" + two((s / 60) % 60) + ":" + two(s % 60);
+  return std::to_string(s / 60) + ":" + two(s % 60);
 }
 
 }  // namespace spotter
