@@ -37,17 +37,10 @@ std::vector<std::string> ValuesOf(const std::vector<SettingMap>& settings, const
   return values;
 }
 
-std::string Hex(std::uint64_t h) {
-  static const char* kHex = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int k = 0; k < 16; ++k) s[15 - k] = kHex[(h >> (4 * k)) & 0xf];
-  return s;
-}
-
 std::string SettingId(const SettingMap& s) {
   std::string text;
   for (const auto& [k, v] : s) text += k + "=" + v + "\n";
-  return Hex(Fnv1a64(text));
+  return Hex64(Fnv1a64(text));
 }
 
 /// Leaves out the evaluation rows whose mean return is not a finite number (inf, nan): they

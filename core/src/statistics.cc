@@ -129,13 +129,19 @@ Estimate BootstrapRatio(const std::vector<double>& a, const std::vector<double>&
   return Percentiles(Ratio(Median(va), Median(vb)), std::move(stats));
 }
 
-std::uint64_t Fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t h) {
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 0x100000001b3ULL;
   }
   return h;
+}
+
+std::string Hex64(std::uint64_t value) {
+  static const char* kHex = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int k = 0; k < 16; ++k) s[15 - k] = kHex[(value >> (4 * k)) & 0xf];
+  return s;
 }
 
 }  // namespace spotter

@@ -102,11 +102,7 @@ std::string CanonicalText(const ResolvedConfig& config, std::optional<std::uint6
 }
 
 std::string ConfigId(const ResolvedConfig& config, std::optional<std::uint64_t> seed) {
-  const std::uint64_t h = Fnv1a64(CanonicalText(config, seed));
-  static const char* kHex = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int k = 0; k < 16; ++k) s[15 - k] = kHex[(h >> (4 * k)) & 0xf];
-  return s;
+  return Hex64(Fnv1a64(CanonicalText(config, seed)));
 }
 
 TrainSpec RunSpec(const ResolvedConfig& config, std::uint64_t seed,

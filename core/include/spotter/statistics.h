@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -49,7 +50,12 @@ SPOTTER_API Estimate BootstrapRatio(const std::vector<double>& a, const std::vec
 /// The ratio rule above for one pair.
 SPOTTER_API double Ratio(double a, double b);
 
-/// 64-bit FNV-1a (the bootstrap seeds, the sweep's names).
-SPOTTER_API std::uint64_t Fnv1a64(std::string_view bytes);
+/// FNV-1a's offset basis: the hash of no bytes.
+inline constexpr std::uint64_t kFnv1a64Basis = 0xcbf29ce484222325ULL;
+/// 64-bit FNV-1a (the bootstrap seeds, the sweep's names, checkpoint and plugin file checksums);
+/// pass the hash of what came before as `h` to hash a stream in pieces.
+SPOTTER_API std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t h = kFnv1a64Basis);
+/// 16 lowercase hex digits.
+SPOTTER_API std::string Hex64(std::uint64_t value);
 
 }  // namespace spotter
