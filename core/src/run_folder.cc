@@ -20,6 +20,7 @@
 #include "spotter/format.h"
 #include "spotter/io.h"
 #include "spotter/plugin.h"
+#include "spotter/statistics.h"
 
 #ifndef SPOTTER_GIT_COMMIT
 #define SPOTTER_GIT_COMMIT "unknown"
@@ -240,16 +241,7 @@ EpisodeTotals TotalsFromJson(const json& j, const fs::path& file) {
   return t;
 }
 
-std::string TextHash(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
-}
+std::string TextHash(const std::string& text) { return Hex64(Fnv1a64(text)); }
 
 /// A checkpoint file against the checksum written beside it (absent in checkpoints written
 /// before checksums: those are validated field by field only).
@@ -618,14 +610,10 @@ RunFolder::Tables RunFolder::ReadTables(const CheckpointState& s) const {
 }
 
 fs::path RunFolder::BeginCheckpoint(const std::string& name) const {
-  const fs::path tmp = StagingPath(name);
+  const fs::path tmp = dir_ / kCheckpoints / ("." + name + ".tmp");
   fs::remove_all(tmp);
   fs::create_directories(tmp / kAgentDir);
   return tmp;
-}
-
-fs::path RunFolder::StagingPath(const std::string& name) const {
-  return dir_ / kCheckpoints / ("." + name + ".tmp");
 }
 
 fs::path RunFolder::AgentDir(const fs::path& checkpoint) { return checkpoint / kAgentDir; }
@@ -656,6 +644,8 @@ void RunFolder::WriteState(const fs::path& checkpoint, const CheckpointState& s)
   j["exact"] = s.exact;
   j["env_state_hashes"] = s.env_state_hashes;
   j["eval_pending"] = s.eval_pending;
+  j["eval_returns"] = s.eval_returns;
+  j["eval_length_sum"] = s.eval_length_sum;
   const std::string text = j.dump(1) + "\n";
   WriteFileAtomic(checkpoint / kTrainerState, text);
   FaultPoint();
@@ -688,6 +678,8 @@ CheckpointState RunFolder::ReadState(const fs::path& checkpoint) {
     s.exact = j.value("exact", false);
     s.env_state_hashes = j.value("env_state_hashes", std::vector<std::string>{});
     s.eval_pending = j.value("eval_pending", false);
+    s.eval_returns = j.value("eval_returns", std::vector<double>{});
+    s.eval_length_sum = j.value("eval_length_sum", 0.0);
   } catch (const json::exception& e) {
     throw Error("'" + file.string() + "' is not a Spotter trainer state: " + e.what());
   }
@@ -806,17 +798,12 @@ void RunFolder::RemoveRunFiles() const {
 std::string FileHash(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return "";
-  std::uint64_t h = 0xcbf29ce484222325ULL;
+  std::uint64_t h = kFnv1a64Basis;
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize k = 0; k < in.gcount(); ++k) {
-      h ^= static_cast<unsigned char>(buf[k]);
-      h *= 0x100000001b3ULL;
-    }
+    h = Fnv1a64(std::string_view(buf, static_cast<std::size_t>(in.gcount())), h);
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+  return Hex64(h);
 }
 
 Provenance CurrentProvenance() {

@@ -62,9 +62,15 @@ void CheckActions(const std::string& who, const Eigen::MatrixXd& actions, Eigen:
 /// request; the run evaluates again from the first episode when it resumes).
 std::optional<EvalRow> EvaluateEpisodes(Env& env, const std::string& env_who, Agent& agent,
                                         const std::string& agent_who, std::uint64_t eval_seed,
-                                        int episodes, const std::atomic<int>* stop = nullptr) {
-  std::vector<double> returns;
-  double length_sum = 0;
+                                        int episodes, const std::atomic<int>* stop = nullptr,
+                                        std::vector<double>* progress = nullptr,
+                                        double* progress_length = nullptr) {
+  // The episodes done so far: a stop keeps them, and the evaluation goes on from the next one
+  // when the run resumes (the agent saved then is the agent those episodes left).
+  std::vector<double> own_returns;
+  double own_length = 0;
+  std::vector<double>& returns = progress != nullptr ? *progress : own_returns;
+  double& length_sum = progress_length != nullptr ? *progress_length : own_length;
   const Actor act = AgentActor(agent, true);
   const Eigen::Index obs_size = FlatSize(env.observation_space());
   const Eigen::Index act_size = FlatSize(env.action_space());
@@ -79,7 +85,7 @@ std::optional<EvalRow> EvaluateEpisodes(Env& env, const std::string& env_who, Ag
     const char* v = std::getenv("SPOTTER_FAULT_STOP_IN_EVAL");
     return v != nullptr ? std::atol(v) : -1L;
   }();
-  for (int e = 0; e < episodes; ++e) {
+  for (int e = static_cast<int>(returns.size()); e < episodes; ++e) {
     if (e == stop_at_episode && stop != nullptr) std::raise(SIGTERM);
     if (stop != nullptr && stop->load() != 0) return std::nullopt;
     // Without a guard RunEpisode steps the env itself; name it in what it throws.
@@ -97,6 +103,8 @@ std::optional<EvalRow> EvaluateEpisodes(Env& env, const std::string& env_who, Ag
   row.std_return = std::sqrt(var / episodes);
   row.episodes = episodes;
   row.mean_length = length_sum / episodes;
+  returns.clear();
+  length_sum = 0;
   return row;
 }
 
@@ -193,7 +201,6 @@ struct Trainer::Impl {
   Eigen::Index act_dim = 0;
   double threshold = 0.0;
   std::vector<std::string> warnings;
-  bool agent_staged = false;  ///< The latest checkpoint's staging folder holds the agent already.
 
   // The loop's state (all of it goes into a checkpoint).
   CheckpointState state;
@@ -297,20 +304,14 @@ void Trainer::Impl::WriteConfig() const {
 
 bool Trainer::Impl::Evaluate(const std::atomic<int>* stop) {
   const auto started = Clock::now();
-  // The agent as it is now, staged for the checkpoint a stop during this evaluation writes: the
-  // evaluation runs again in full on resume, so it must find the agent as it was before it.
-  if (stop != nullptr) {
-    agent->Save(RunFolder::AgentDir(folder.BeginCheckpoint(RunFolder::kLatest)));
-    agent_staged = true;
-  }
-  // Deterministic episodes without boundary, with the same seeds at every evaluation.
-  std::optional<EvalRow> done =
-      EvaluateEpisodes(*eval_env, env_who, *agent, agent_who,
-                       DeriveSeed(config.seed, kEvalSeedStream), config.eval_episodes, stop);
+  // Deterministic episodes without boundary, with the same seeds at every evaluation; a stop
+  // keeps the episodes done in the checkpoint, and the resumed run finishes the evaluation.
+  std::optional<EvalRow> done = EvaluateEpisodes(
+      *eval_env, env_who, *agent, agent_who, DeriveSeed(config.seed, kEvalSeedStream),
+      config.eval_episodes, stop, &state.eval_returns, &state.eval_length_sum);
   state.eval_seconds += Since(started);
   state.eval_pending = !done;
   if (!done) return false;
-  agent_staged = false;  // the evaluation is whole: the staged agent is not needed
   EvalRow& row = *done;
   row.step = state.step;
   tables.eval.push_back(RunFolder::Format(row));
@@ -325,12 +326,8 @@ bool Trainer::Impl::Evaluate(const std::atomic<int>* stop) {
 void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   const auto started = Clock::now();
   // Written beside its final place, then swapped in: a checkpoint is whole or absent.
-  // After a stop during an evaluation the agent as it was before that evaluation is already
-  // staged (an evaluation may draw from the agent's random state).
-  const bool staged = agent_staged && name == RunFolder::kLatest;
-  agent_staged = false;
-  const fs::path tmp = staged ? folder.StagingPath(name) : folder.BeginCheckpoint(name);
-  if (!staged) agent->Save(RunFolder::AgentDir(tmp));
+  const fs::path tmp = folder.BeginCheckpoint(name);
+  agent->Save(RunFolder::AgentDir(tmp));
   RunFolder::FaultPoint();
   bool exact = true;
   std::string blob;
@@ -386,6 +383,11 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
     throw Error("checkpoint '" + where.string() + "' is damaged: next_eval " +
                 std::to_string(s.next_eval) + " is not within eval-every of step " +
                 std::to_string(s.step));
+  }
+  if (s.eval_returns.size() >= static_cast<std::size_t>(config.eval_episodes)) {
+    throw Error("checkpoint '" + where.string() + "' is damaged: it holds " +
+                std::to_string(s.eval_returns.size()) + " evaluation episodes of " +
+                std::to_string(config.eval_episodes));
   }
   state = s;
   tables = folder.ReadTables(s);

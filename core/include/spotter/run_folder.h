@@ -125,7 +125,9 @@ struct CheckpointState {
   double wall_seconds = 0, eval_seconds = 0, checkpoint_seconds = 0;
   bool exact = true;                          ///< Every env saved its state.
   std::vector<std::string> env_state_hashes;  ///< Per env state file; empty in old checkpoints.
-  bool eval_pending = false;  ///< Stopped during an evaluation: it runs again first on resume.
+  bool eval_pending = false;         ///< Stopped during an evaluation: it goes on first on resume.
+  std::vector<double> eval_returns;  ///< The returns of its episodes done before the stop.
+  double eval_length_sum = 0;        ///< Their lengths, summed.
 };
 
 /// settings.json: a sweep run's place in its sweep.
@@ -197,8 +199,6 @@ class SPOTTER_API RunFolder {
 
   // ---- Checkpoints: written into a staging folder, then swapped in whole.
   std::filesystem::path BeginCheckpoint(const std::string& name) const;  ///< The staging folder.
-  /// The staging folder of `name` as BeginCheckpoint left it (not emptied).
-  std::filesystem::path StagingPath(const std::string& name) const;
   static std::filesystem::path AgentDir(const std::filesystem::path& checkpoint);
   static std::filesystem::path EnvStateFile(const std::filesystem::path& checkpoint, int i);
   /// trainer.json and its checksum.
