@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libode-dev libeigen3-dev libtorch-dev
+  libode-dev libmujoco-dev libeigen3-dev libtorch-dev
   libboost-dev libboost-program-options-dev
   libopenblas0-pthread
   libgtest-dev libgmock-dev libbenchmark-dev

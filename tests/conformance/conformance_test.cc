@@ -150,7 +150,7 @@ TEST(Discovery, PairingsOfOneSubjectCarryItsSettings) {
   ASSERT_FALSE(chosen.empty());
   for (const auto& p : chosen) {
     EXPECT_EQ(p.signal, "hinge2_angle");
-    EXPECT_EQ(p.env->name, "inverted-double-pendulum");
+    EXPECT_THAT(p.env->name, ::testing::EndsWith("inverted-double-pendulum"));  // either backend
   }
   const PluginEntry& push = r.Find(PluginKind::kIntervention, "push");
   for (const auto& p : conformance::Pairings(r, &push, {{"magnitude", "0.5"}})) {

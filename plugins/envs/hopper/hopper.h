@@ -16,7 +16,7 @@ namespace spotter::envs {
 ///
 /// Signals "torso_height", "torso_angle", "thigh_angle", "leg_angle", "foot_angle";
 /// generalized state qpos = [rootx, rootz, rooty, thigh_joint, leg_joint, foot_joint].
-class Hopper final : public ode_support::LocomotionEnv {
+class Hopper final : public planar::LocomotionEnv {
  public:
   static ParamSchema Schema();
   explicit Hopper(const ParamValues& values);

@@ -3,12 +3,24 @@
 // (docs/envs.md section 6), not taken from the plugin.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <cstdio>
 
 #include "env_test_support.h"
 
 namespace {
+
+// The same checks run against the ODE plugin and, built with SPOTTER_ENV_NAME, against its MuJoCo
+// twin; kMujoco marks the few that hold for one engine's integrator only.
+#ifndef SPOTTER_ENV_NAME
+#define SPOTTER_ENV_NAME "hopper"
+#define SPOTTER_ENV_MUJOCO 0
+#endif
+constexpr const char* kEnvName = SPOTTER_ENV_NAME;
+constexpr bool kMujoco = SPOTTER_ENV_MUJOCO != 0;
+const std::string kWho = std::string("env '") + SPOTTER_ENV_NAME + "'";
 
 using spotter::Env;
 using spotter::PluginKind;
@@ -21,7 +33,7 @@ constexpr double kG = 9.81, kDt = 0.008, kH = 0.002;
 constexpr double kDeg = M_PI / 180;
 
 PluginPtr<Env> Make(const Settings& settings = {}) {
-  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>("hopper", settings);
+  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>(kEnvName, settings);
 }
 
 Q Standing(double z = 1.25) {
@@ -100,7 +112,7 @@ TEST(Hopper, DescribesItselfLikeGymnasium) {
       [] {
         Make({{"healthy_angle_low", "0.5"}});
       },
-      {"env 'hopper'", "'healthy_angle_low'", "low < high"});
+      {kWho, "'healthy_angle_low'", "low < high"});
 }
 
 TEST(Hopper, ObservationIsQposWithoutXThenClippedQvel) {
@@ -148,7 +160,9 @@ TEST(Hopper, FirstStepIsAFreeFall) {
   env->Step(Eigen::VectorXd::Zero(3), r);
   const Q q = Get(*env);
   EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 1e-4);
-  EXPECT_NEAR(q.pos[1], 1.25 - 10 * kG * kH * kH, 1e-9);
+  // ODE's semi-implicit Euler lowers it by 10 g h^2 over 4 substeps, MuJoCo's RK4 by the exact
+  // 0.5 g t^2 = 8 g h^2.
+  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 10) * kG * kH * kH, 1e-9);
   EXPECT_NEAR(q.vel[1], -kG * kDt, 1e-9);
   EXPECT_NEAR(q.pos[0], 0, 1e-12);
   for (int i = 2; i < 6; ++i) EXPECT_NEAR(q.pos[i], 0, 1e-9) << i;
@@ -161,6 +175,8 @@ TEST(Hopper, FirstStepIsAFreeFall) {
 // 1 mm higher and ODE's contact spring sinks the foot into it by a similar amount. Measured:
 // 0.13 mm above z = 0, at rest.
 TEST(Hopper, StandsOnTheFloorWithMujocosPenetration) {
+  if (kMujoco)
+    GTEST_SKIP() << "the two engines' resting penetration is compared in the fidelity suite";
   auto env = SettledHopper(30);
   const Q q = Get(*env);
   const double gap = FootCentre(q.pos)[1] - 0.06;  // the foot's underside above z = 0
@@ -194,6 +210,7 @@ TEST(Hopper, FootDoesNotSlideUnderASmallPush) {
 }
 
 TEST(Hopper, JointsStayWithinTheirLimitsUnderRandomActions) {
+  if (kMujoco) GTEST_SKIP() << "the two engines' limit overshoot is compared in the fidelity suite";
   auto env = Make({{"terminate_when_unhealthy", "false"}, {"max_episode_steps", "300"}});
   Eigen::VectorXd obs, action;
   StepResult r;
@@ -260,7 +277,7 @@ TEST(Hopper, TerminatesWhenUnhealthyWithoutTheHealthyReward) {
       [&] {
         env->Step(Vec({0, 0}), r);
       },
-      {"env 'hopper'", "action [0, 0]", "3 finite"});
+      {kWho, "action [0, 0]", "3 finite"});
 }
 
 // Each motor is gear 200 x ctrl on its own joint, ctrl clamped to [-1, 1]: in the air from rest,
@@ -330,10 +347,11 @@ TEST(Hopper, GeneralizedStateRoundTripsWithConsistentBodies) {
   env->Step(Eigen::VectorXd::Zero(3), r);
   const Q after = Get(*env);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(after.pos[i], q.pos[i] + q.vel[i] * kDt, 0.01) << i;
-  // Big angles (the conformance suite moves coordinates by up to 10) read back wrapped.
+  // Big angles (the conformance suite moves coordinates by up to 10) read back wrapped on ODE
+  // (its bodies hold an orientation, not a count of turns); MuJoCo's rooty is unbounded.
   q.pos[2] = 4.0;
   Set(*env, q);
-  EXPECT_NEAR(Get(*env).pos[2], 4.0 - 2 * M_PI, 1e-12);
+  EXPECT_NEAR(Get(*env).pos[2], kMujoco ? 4.0 : 4.0 - 2 * M_PI, 1e-12);
   EXPECT_NEAR(Get(*env).pos[3], -0.7, 1e-12);
 }
 

@@ -1,12 +1,6 @@
 #pragma once
 
-#include <Eigen/Core>
-#include <cstdint>
-#include <optional>
-#include <string>
-#include <vector>
-
-#include "planar_env.h"
+#include "cart_envs.h"
 #include "spotter/params.h"
 
 namespace spotter::envs {
@@ -22,24 +16,10 @@ namespace spotter::envs {
 ///
 /// Signals "hinge_angle", "hinge2_angle" (the flex between the poles), "tip_height",
 /// "cart_position"; generalized state qpos = [slider, hinge, hinge2].
-class InvertedDoublePendulum final : public ode_support::PlanarEnv {
+class InvertedDoublePendulum final : public planar::InvertedDoublePendulumEnv {
  public:
   static ParamSchema Schema();
   explicit InvertedDoublePendulum(const ParamValues& values);
-
-  void Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observation) override;
-  void Step(const Eigen::VectorXd& action, StepResult& result) override;
-  void Observe(Eigen::VectorXd& observation) const override;
-  double reward_threshold() const override { return 9100.0; }
-  double ReadSignal(std::size_t index) const override;
-  void RestoringAction(std::size_t index, int direction, Eigen::VectorXd& action) const override;
-
- protected:
-  void OnStateWritten() override { aux_[0] = 0; }
-
- private:
-  const double healthy_reward_;
-  const double reset_noise_scale_;
 };
 
 }  // namespace spotter::envs

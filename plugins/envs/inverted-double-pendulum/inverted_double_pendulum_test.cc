@@ -3,12 +3,24 @@
 // here (docs/envs.md section 5), not taken from the plugin.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <cstdio>
 
 #include "env_test_support.h"
 
 namespace {
+
+// The same checks run against the ODE plugin and, built with SPOTTER_ENV_NAME, against its MuJoCo
+// twin; kMujoco marks the few that hold for one engine's integrator only.
+#ifndef SPOTTER_ENV_NAME
+#define SPOTTER_ENV_NAME "inverted-double-pendulum"
+#define SPOTTER_ENV_MUJOCO 0
+#endif
+constexpr const char* kEnvName = SPOTTER_ENV_NAME;
+constexpr bool kMujoco = SPOTTER_ENV_MUJOCO != 0;
+const std::string kWho = std::string("env '") + SPOTTER_ENV_NAME + "'";
 
 using spotter::Env;
 using spotter::PluginKind;
@@ -21,8 +33,7 @@ constexpr double kCartMass = 10.4719755, kPoleMass = 4.19873858, kPoleInertia = 
 constexpr double kG = 9.81, kGx = 1e-5;
 
 PluginPtr<Env> Make(const Settings& settings = {}) {
-  return TheRegistry(SPOTTER_PLUGIN_FILE)
-      .Create<PluginKind::kEnv>("inverted-double-pendulum", settings);
+  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>(kEnvName, settings);
 }
 
 /// The tip (x, z): the cart's x plus two 0.6 m poles at angles q1 and q1 + q2 from upright.
@@ -124,7 +135,7 @@ TEST(InvertedDoublePendulum, ConstraintEntryIsTheSliderLimitForce) {
   env->Reset(0, obs);
   Set(*env, {Vec({0.95, 0, 0}), Vec({2, 0, 0})});
   env->Step(Vec({1}), r);  // into the +0.99 stop: the stop pushes back (-x)
-  EXPECT_LT(r.observation[0], 1.0);
+  EXPECT_LT(r.observation[0], kMujoco ? 1.02 : 1.0);  // MuJoCo's soft limit lets it in further
   EXPECT_EQ(r.observation[8], -10.0);
   env->Reset(0, obs);
   Set(*env, {Vec({-0.95, 0, 0}), Vec({-2, 0, 0})});

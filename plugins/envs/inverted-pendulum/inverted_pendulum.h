@@ -1,12 +1,6 @@
 #pragma once
 
-#include <Eigen/Core>
-#include <cstdint>
-#include <optional>
-#include <string>
-#include <vector>
-
-#include "planar_env.h"
+#include "cart_envs.h"
 #include "spotter/params.h"
 
 namespace spotter::envs {
@@ -21,20 +15,10 @@ namespace spotter::envs {
 ///
 /// Signals "pole_angle", "cart_position", "cart_velocity", "pole_angular_velocity"; generalized
 /// state qpos = [slider, hinge]. Not copyable; one thread at a time.
-class InvertedPendulum final : public ode_support::PlanarEnv {
+class InvertedPendulum final : public planar::InvertedPendulumEnv {
  public:
   static ParamSchema Schema();
   explicit InvertedPendulum(const ParamValues& values);
-
-  void Reset(std::optional<std::uint64_t> seed, Eigen::VectorXd& observation) override;
-  void Step(const Eigen::VectorXd& action, StepResult& result) override;
-  void Observe(Eigen::VectorXd& observation) const override;
-  double reward_threshold() const override { return 950.0; }
-  double ReadSignal(std::size_t index) const override;
-  void RestoringAction(std::size_t index, int direction, Eigen::VectorXd& action) const override;
-
- private:
-  const double reset_noise_scale_;
 };
 
 }  // namespace spotter::envs

@@ -3,12 +3,24 @@
 // docs/envs.md section 4), not taken from the plugin.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <cstdio>
 
 #include "env_test_support.h"
 
 namespace {
+
+// The same checks run against the ODE plugin and, built with SPOTTER_ENV_NAME, against its MuJoCo
+// twin; kMujoco marks the few that hold for one engine's integrator only.
+#ifndef SPOTTER_ENV_NAME
+#define SPOTTER_ENV_NAME "inverted-pendulum"
+#define SPOTTER_ENV_MUJOCO 0
+#endif
+constexpr const char* kEnvName = SPOTTER_ENV_NAME;
+constexpr bool kMujoco = SPOTTER_ENV_MUJOCO != 0;
+const std::string kWho = std::string("env '") + SPOTTER_ENV_NAME + "'";
 
 using spotter::Env;
 using spotter::PluginKind;
@@ -21,7 +33,7 @@ constexpr double kCartMass = 10.4719755, kPoleMass = 5.01859164, kPoleInertia = 
 constexpr double kG = 9.81;
 
 PluginPtr<Env> Make(const Settings& settings = {}) {
-  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>("inverted-pendulum", settings);
+  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>(kEnvName, settings);
 }
 
 /// Kinetic plus potential energy of the cart and the (tilted) pole from qpos/qvel.
@@ -61,14 +73,9 @@ TEST(InvertedPendulum, DescribesItselfLikeGymnasium) {
   EXPECT_TRUE(std::isinf(s[1].fail_above));
   const std::vector<std::string> names = {"slider", "hinge"};
   EXPECT_EQ(env->generalized_state()->position_names(), names);
-  const auto& schema =
-      TheRegistry(SPOTTER_PLUGIN_FILE).Find(PluginKind::kEnv, "inverted-pendulum").schema;
+  const auto& schema = TheRegistry(SPOTTER_PLUGIN_FILE).Find(PluginKind::kEnv, kEnvName).schema;
   EXPECT_EQ(schema.Defaults().GetDouble("reset_noise_scale"), 0.01);
-  ExpectThrowWith<spotter::ParamError>(
-      [] {
-        Make({{"substeps", "0"}});
-      },
-      {"env 'inverted-pendulum'", "'substeps'"});
+  ExpectThrowWith<spotter::ParamError>([] { Make({{"substeps", "0"}}); }, {kWho, "'substeps'"});
 }
 
 TEST(InvertedPendulum, ObservationIsQposThenQvelUnclipped) {
@@ -111,7 +118,7 @@ TEST(InvertedPendulum, RewardIsOneWhileUprightAndZeroOnTheTerminatingStep) {
   EXPECT_TRUE(r.terminated);
   EXPECT_EQ(r.reward, 0.0);
   ExpectThrowWith<spotter::ContractError>([&] { env->Step(Vec({0}), r); },
-                                          {"env 'inverted-pendulum'", "after the episode ended"});
+                                          {kWho, "after the episode ended"});
   // The cart's position never terminates: the slider stops it at about 1 m.
   env->Reset(0, obs);
   Set(*env, {Vec({0.9, 0}), Vec({3, 0})});
@@ -158,6 +165,7 @@ TEST(InvertedPendulum, EnergyDoesNotGrowWithZeroAction) {
 }
 
 TEST(InvertedPendulum, JointsStayWithinTheirLimitsUnderRandomActions) {
+  if (kMujoco) GTEST_SKIP() << "the two engines' limit overshoot is compared in the fidelity suite";
   auto env = Make();
   Eigen::VectorXd obs, action;
   StepResult r;
@@ -232,7 +240,7 @@ TEST(InvertedPendulum, GeneralizedStateRoundTripsAndStepsWithoutSnapping) {
       [&] {
         Set(*env, {Vec({0}), Vec({0})});
       },
-      {"env 'inverted-pendulum'", "2 entries each", "slider, hinge"});
+      {kWho, "2 entries each", "slider, hinge"});
 }
 
 TEST(InvertedPendulum, RestoringActionsMoveTheirSignals) {

@@ -1,9 +1,9 @@
 # Shared by the ODE env plugins; a static library, not a plugin: ODE's initialization and raw
-# body states (ode_support.h), and the planar articulated models of the MuJoCo tasks
-# (planar_model.h) and the env bases they share (planar_env.h, locomotion_env.h).
-add_library(spotter-ode-support STATIC ode_support.cc planar_model.cc planar_env.cc locomotion_env.cc)
+# body states (ode_support.h), and the ODE backend of the planar robots (planar_model.h).
+add_library(spotter-ode-support STATIC ode_support.cc planar_model.cc)
 target_include_directories(spotter-ode-support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(spotter-ode-support PUBLIC spotter_core PkgConfig::ODE PRIVATE spotter_warnings)
+target_link_libraries(spotter-ode-support PUBLIC spotter_core spotter-planar PkgConfig::ODE
+                      PRIVATE spotter_warnings)
 
 # The helpers' own physics checks (armature, friction), on real ODE.
 if(SPOTTER_BUILD_TESTS)

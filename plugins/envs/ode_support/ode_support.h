@@ -5,11 +5,9 @@
 
 #include <ode/ode.h>
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "spotter/space.h"
 #include "spotter/state_io.h"
 
 namespace spotter::ode_support {
@@ -35,18 +33,5 @@ BodyState ReadBody(StateReader& r);
 /// integrator already normalized; the saved one is written back as it was and the rotation
 /// matrix rebuilt from it, as the integrator does.
 void RestoreBody(dBodyID body, const BodyState& state);
-
-// ---- Checks every env repeats, with the messages they share -------------------------------------
-
-/// @throws ContractError naming `who` unless index < count.
-void CheckSignalIndex(const std::string& who, std::size_t index, std::size_t count);
-/// @throws ContractError naming `who` unless direction is +1 or -1.
-void CheckDirection(const std::string& who, int direction);
-/// @throws ContractError naming `who` unless `action` has the size of `box` and finite entries
-/// (values outside the bounds are accepted: the env clamps them, as MuJoCo does).
-void CheckBoxAction(const std::string& who, const Eigen::VectorXd& action, const Box& box);
-/// @throws Error naming `who` unless qpos and qvel have one finite entry per name.
-void CheckGeneralizedState(const std::string& who, const std::vector<std::string>& names,
-                           const Eigen::VectorXd& qpos, const Eigen::VectorXd& qvel);
 
 }  // namespace spotter::ode_support

@@ -9,17 +9,15 @@
 namespace spotter::ode_support {
 namespace {
 
-/// MuJoCo's rotation about +y by `pitch` applied to an x-z vector.
-Vec2 Rotate(double pitch, Vec2 v) {
-  const double c = std::cos(pitch), s = std::sin(pitch);
-  return {v.x * c + v.z * s, -v.x * s + v.z * c};
-}
+using planar::Add;
+using planar::LimitSoftness;
+using planar::LinkSpec;
+using planar::RootType;
+using planar::Rotate;
+using planar::Sub;
 
 /// omega (about +y) x d, for d in the x-z plane.
 Vec2 Cross(double omega, Vec2 d) { return {omega * d.z, -omega * d.x}; }
-
-Vec2 Add(Vec2 a, Vec2 b) { return {a.x + b.x, a.z + b.z}; }
-Vec2 Sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.z - b.z}; }
 
 /// The pitch about MuJoCo's +y of an ODE body turned about ODE's z only.
 double BodyPitch(dBodyID body) {
@@ -47,32 +45,8 @@ void SetSoftStop(dJointID joint, bool slider, double h, const LimitSoftness& sof
 }  // namespace
 
 PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
-    : who_(std::move(who)), spec_(spec) {
-  // The spec: a root first, parents before children, real capsules, limits ODE can hold.
+    : PlanarPhysics(std::move(who), spec) {
   const auto& links = spec_.links;
-  SPOTTER_THROW_UNLESS(!links.empty() && links[0].parent == -1, Error,
-                       who_ + ": a model needs a root link first (parent -1)");
-  SPOTTER_THROW_UNLESS(spec_.h > 0, Error, who_ + ": the ODE step must be positive");
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const LinkSpec& l = links[i];
-    const double length = std::hypot(l.to.x - l.from.x, l.to.z - l.from.z);
-    SPOTTER_THROW_UNLESS(l.radius > 0 && length > 0 && l.density > 0, Error,
-                         who_ + ": link '" + l.name +
-                             "' needs a positive radius, length and "
-                             "density");
-    if (i == 0) continue;
-    SPOTTER_THROW_UNLESS(l.parent >= 0 && l.parent < static_cast<int>(i), Error,
-                         who_ + ": link '" + l.name + "' must name an earlier link as parent");
-    SPOTTER_THROW_UNLESS(l.axis == 1 || l.axis == -1, Error,
-                         who_ + ": link '" + l.name + "' needs axis +1 or -1");
-    SPOTTER_THROW_UNLESS(l.lower <= l.upper && (std::isinf(l.lower) || l.lower >= -M_PI) &&
-                             (std::isinf(l.upper) || l.upper <= M_PI),
-                         Error, who_ + ": link '" + l.name + "' has a limit outside [-pi, pi]");
-    SPOTTER_THROW_UNLESS(l.damping >= 0 && l.armature >= 0, Error,
-                         who_ + ": link '" + l.name + "' needs non-negative damping and armature");
-  }
-  root_dofs_ = spec_.root == RootType::kSliderX ? 1 : 3;
-  nq_ = root_dofs_ + static_cast<int>(links.size()) - 1;
   InitOde(who_);
 
   world_ = dWorldCreate();
@@ -152,9 +126,10 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
 
   // The contact pairs: every colliding link with the floor, and non-adjacent colliding links
   // with each other when the model allows it; friction is the max of the two geoms.
-  const ContactSpec& c = spec_.contacts;
+  const planar::ContactSpec& c = spec_.contacts;
   if (c.floor) {
-    floor_ = dCreatePlane(nullptr, 0, 1, 0, c.floor_height);
+    // MuJoCo's margin holds the bodies that much higher above the floor.
+    floor_ = dCreatePlane(nullptr, 0, 1, 0, c.margin);
     for (std::size_t i = 0; i < links.size(); ++i) {
       if (links[i].collides)
         pairs_.push_back({links_[i].geom, floor_, std::max(links[i].friction, c.floor_friction)});
@@ -197,7 +172,7 @@ void PlanarModel::GetState(double* qpos, double* qvel) const {
     qvel[2] = -dBodyGetAngularVel(root)[2];
   }
   for (std::size_t i = 1; i < links_.size(); ++i) {
-    const int k = root_dofs_ + static_cast<int>(i) - 1;
+    const int k = root_dofs() + static_cast<int>(i) - 1;
     qpos[k] = dJointGetHingeAngle(links_[i].hinge);
     qvel[k] = dJointGetHingeAngleRate(links_[i].hinge);
   }
@@ -223,7 +198,7 @@ void PlanarModel::SetState(const double* qpos, const double* qvel) {
   for (std::size_t i = 1; i < n; ++i) {
     const LinkSpec& l = spec_.links[i];
     const int p = l.parent;
-    const int k = root_dofs_ + static_cast<int>(i) - 1;
+    const int k = root_dofs() + static_cast<int>(i) - 1;
     pitch[i] = pitch[p] + l.axis * qpos[k];
     rate[i] = rate[p] + l.axis * qvel[k];
     const Vec2 anchor = Add(centre[p], Rotate(pitch[p], Sub(l.anchor, links_[p].centre0)));
@@ -254,7 +229,7 @@ void PlanarModel::Step(const double* force) {
   for (std::size_t i = 1; i < links_.size(); ++i) {
     const Link& link = links_[i];
     const double qdot = dJointGetHingeAngleRate(link.hinge);
-    const double torque = force[root_dofs_ + i - 1] - spec_.links[i].damping * qdot;
+    const double torque = force[root_dofs() + i - 1] - spec_.links[i].damping * qdot;
     if (torque != 0) dJointAddHingeTorque(link.hinge, torque);
     // The armature motor holds the current joint speed against a compliance of h / armature.
     if (link.motor != nullptr) dJointSetAMotorParam(link.motor, dParamVel, qdot);
@@ -270,8 +245,8 @@ void PlanarModel::Step(const double* force) {
       dContact contact{};
       contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       contact.surface.mu = pair.mu;
-      contact.surface.soft_erp = spec_.contacts.erp;
-      contact.surface.soft_cfm = spec_.contacts.cfm;
+      contact.surface.soft_erp = spec_.contacts.ode_erp;
+      contact.surface.soft_cfm = spec_.contacts.ode_cfm;
       contact.geom = points[k];
       const dJointID j = dJointCreateContact(world_, contact_group_, &contact);
       dJointAttach(j, dGeomGetBody(points[k].g1), dGeomGetBody(points[k].g2));
@@ -295,24 +270,40 @@ void PlanarModel::LinkPose(int i, double& x, double& z, double& pitch) const {
   pitch = BodyPitch(links_[i].body);
 }
 
-Vec2 PlanarModel::LinkPoint(int i, Vec2 point) const {
-  double x = 0, z = 0, pitch = 0;
-  LinkPose(i, x, z, pitch);
-  return Add({x, z}, Rotate(pitch, Sub(point, links_[i].centre0)));
-}
-
 void PlanarModel::Write(StateWriter& w) const {
   for (const Link& link : links_) WriteBody(w, link.body);
 }
 
-std::vector<BodyState> PlanarModel::Read(StateReader& r) const {
-  std::vector<BodyState> out(links_.size());
-  for (auto& s : out) s = ReadBody(r);
+std::vector<double> PlanarModel::Read(StateReader& r) const {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const BodyState s = ReadBody(r);
+    out.insert(out.end(), s.position, s.position + 3);
+    out.insert(out.end(), s.quaternion, s.quaternion + 4);
+    out.insert(out.end(), s.linear_velocity, s.linear_velocity + 3);
+    out.insert(out.end(), s.angular_velocity, s.angular_velocity + 3);
+  }
   return out;
 }
 
-void PlanarModel::Restore(const std::vector<BodyState>& saved) {
-  for (std::size_t i = 0; i < links_.size(); ++i) RestoreBody(links_[i].body, saved[i]);
+void PlanarModel::Restore(const std::vector<double>& saved) {
+  constexpr std::size_t kPerBody = 13;
+  SPOTTER_THROW_UNLESS(saved.size() == kPerBody * links_.size(), Error,
+                       who_ + ": the saved state is not one of this model");
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const double* v = saved.data() + kPerBody * i;
+    BodyState s{};
+    std::copy(v, v + 3, s.position);
+    std::copy(v + 3, v + 7, s.quaternion);
+    std::copy(v + 7, v + 10, s.linear_velocity);
+    std::copy(v + 10, v + 13, s.angular_velocity);
+    RestoreBody(links_[i].body, s);
+  }
+}
+
+std::unique_ptr<planar::PlanarPhysics> MakeOdePhysics(const std::string& who,
+                                                      const ModelSpec& spec) {
+  return std::make_unique<PlanarModel>(who, spec);
 }
 
 }  // namespace spotter::ode_support

@@ -9,10 +9,10 @@
 
 namespace {
 
-using spotter::ode_support::LinkSpec;
-using spotter::ode_support::ModelSpec;
 using spotter::ode_support::PlanarModel;
-using spotter::ode_support::RootType;
+using spotter::planar::LinkSpec;
+using spotter::planar::ModelSpec;
+using spotter::planar::RootType;
 
 // A pole on a cart so heavy that it stands still: the pole turns about a fixed pivot.
 ModelSpec Pivot(double armature) {
@@ -100,7 +100,7 @@ TEST(PlanarModel, ContactsHaveCoulombFriction) {
   m.links = {foot};
   m.contacts.floor = true;
   m.contacts.floor_friction = 1.0;
-  m.contacts.cfm = 1e-3;
+  m.contacts.ode_cfm = 1e-3;
   double pushed[3];
   const double forces[3] = {5, 60, 150};
   for (int k = 0; k < 3; ++k) {

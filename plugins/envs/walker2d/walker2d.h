@@ -17,7 +17,7 @@ namespace spotter::envs {
 /// Signals "torso_height", "torso_angle" and one "<joint>_angle" per hinge; generalized state
 /// qpos = [rootx, rootz, rooty, thigh_joint, leg_joint, foot_joint, thigh_left_joint,
 /// leg_left_joint, foot_left_joint].
-class Walker2d final : public ode_support::LocomotionEnv {
+class Walker2d final : public planar::LocomotionEnv {
  public:
   static ParamSchema Schema();
   explicit Walker2d(const ParamValues& values);

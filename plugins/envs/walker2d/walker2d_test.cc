@@ -3,12 +3,24 @@
 // taken from the plugin.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <cstdio>
 
 #include "env_test_support.h"
 
 namespace {
+
+// The same checks run against the ODE plugin and, built with SPOTTER_ENV_NAME, against its MuJoCo
+// twin; kMujoco marks the few that hold for one engine's integrator only.
+#ifndef SPOTTER_ENV_NAME
+#define SPOTTER_ENV_NAME "walker2d"
+#define SPOTTER_ENV_MUJOCO 0
+#endif
+constexpr const char* kEnvName = SPOTTER_ENV_NAME;
+constexpr bool kMujoco = SPOTTER_ENV_MUJOCO != 0;
+const std::string kWho = std::string("env '") + SPOTTER_ENV_NAME + "'";
 
 using spotter::Env;
 using spotter::PluginKind;
@@ -21,7 +33,7 @@ constexpr double kG = 9.81, kDt = 0.008, kH = 0.002;
 constexpr double kDeg = M_PI / 180;
 
 PluginPtr<Env> Make(const Settings& settings = {}) {
-  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>("walker2d", settings);
+  return TheRegistry(SPOTTER_PLUGIN_FILE).Create<PluginKind::kEnv>(kEnvName, settings);
 }
 
 Q Upright(double z) {
@@ -67,7 +79,7 @@ TEST(Walker2d, DescribesItselfLikeGymnasium) {
   EXPECT_EQ(env->signals()[1].fail_below, -1.0);
   EXPECT_EQ(env->signals()[1].fail_above, 1.0);
   EXPECT_TRUE(std::isinf(env->signals()[2].fail_below));  // no state range in Walker2d
-  const auto& schema = TheRegistry(SPOTTER_PLUGIN_FILE).Find(PluginKind::kEnv, "walker2d").schema;
+  const auto& schema = TheRegistry(SPOTTER_PLUGIN_FILE).Find(PluginKind::kEnv, kEnvName).schema;
   EXPECT_EQ(schema.Find("healthy_state_low"), nullptr);
   EXPECT_EQ(schema.Defaults().GetDouble("reset_noise_scale"), 5e-3);
 }
@@ -108,7 +120,9 @@ TEST(Walker2d, FirstStepIsAFreeFall) {
   env->Step(Eigen::VectorXd::Zero(6), r);
   const Q q = Get(*env);
   EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 1e-4);
-  EXPECT_NEAR(q.pos[1], 1.25 - 10 * kG * kH * kH, 1e-9);
+  // ODE's semi-implicit Euler lowers it by 10 g h^2 over 4 substeps, MuJoCo's RK4 by the exact
+  // 0.5 g t^2 = 8 g h^2.
+  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 10) * kG * kH * kH, 1e-9);
   for (int i = 2; i < 9; ++i) EXPECT_NEAR(q.pos[i], 0, 1e-9) << i;
   EXPECT_NEAR(r.reward, 1.0, 1e-9);
 }
@@ -116,6 +130,8 @@ TEST(Walker2d, FirstStepIsAFreeFall) {
 // Landed without noise the walker stands on both (coincident) feet for a while; MuJoCo's static
 // penetration is about 0.4 mm. Measured: 0.40 mm at step 30, at rest.
 TEST(Walker2d, StandsOnTheFloorWithMujocosPenetration) {
+  if (kMujoco)
+    GTEST_SKIP() << "the two engines' resting penetration is compared in the fidelity suite";
   auto env = Make({{"reset_noise_scale", "0"}});
   Eigen::VectorXd obs;
   StepResult r;
@@ -135,6 +151,7 @@ TEST(Walker2d, StandsOnTheFloorWithMujocosPenetration) {
 // stop then pulls it back over about 0.2 s. MuJoCo's soft limit (B = 105 /s) lets such an
 // impact in by about v / B, more than that. Measured: worst 0.13 rad (a foot), mean 0.002 rad.
 TEST(Walker2d, JointsStayWithinTheirLimitsUnderRandomActions) {
+  if (kMujoco) GTEST_SKIP() << "the two engines' limit overshoot is compared in the fidelity suite";
   auto env = Make({{"terminate_when_unhealthy", "false"}, {"max_episode_steps", "300"}});
   Eigen::VectorXd obs, action;
   StepResult r;

@@ -3,15 +3,16 @@
 #include <limits>
 #include <utility>
 
-#include "ode_support.h"
+#include "env_checks.h"
 #include "spotter/error.h"
 #include "spotter/state_io.h"
 
-namespace spotter::ode_support {
+namespace spotter::planar {
 
-PlanarEnv::PlanarEnv(std::string who, std::string tag, ModelSpec spec, double frame_dt,
-                     int substeps, int max_episode_steps, std::vector<std::string> names,
-                     Space observation_space, Space action_space, std::vector<SignalInfo> signals)
+PlanarEnv::PlanarEnv(std::string who, std::string tag, PhysicsFactory physics, ModelSpec spec,
+                     double frame_dt, int substeps, int max_episode_steps,
+                     std::vector<std::string> names, Space observation_space, Space action_space,
+                     std::vector<SignalInfo> signals)
     : who_(std::move(who)),
       episode_(max_episode_steps),
       tag_(std::move(tag)),
@@ -22,7 +23,7 @@ PlanarEnv::PlanarEnv(std::string who, std::string tag, ModelSpec spec, double fr
       signals_(std::move(signals)) {
   SPOTTER_THROW_UNLESS(substeps_ >= 1, Error, who_ + ": substeps must be at least 1");
   spec.h = frame_dt / substeps_;
-  model_ = std::make_unique<PlanarModel>(who_, spec);
+  model_ = physics(who_, spec);
   SPOTTER_THROW_UNLESS(static_cast<int>(names_.size()) == model_->nq(), Error,
                        who_ + ": the generalized-coordinate names do not match the model");
   qpos_ = Eigen::VectorXd::Zero(model_->nq());
@@ -76,15 +77,4 @@ void PlanarEnv::SetState(const Eigen::VectorXd& qpos, const Eigen::VectorXd& qve
   OnStateWritten();
 }
 
-Space UnboundedBox(int n) {
-  const double inf = std::numeric_limits<double>::infinity();
-  return Box(Eigen::VectorXd::Constant(n, -inf), Eigen::VectorXd::Constant(n, inf),
-             Dtype::kFloat64);
-}
-
-Space ControlBox(int n, double low, double high) {
-  return Box(Eigen::VectorXd::Constant(n, static_cast<float>(low)),
-             Eigen::VectorXd::Constant(n, static_cast<float>(high)), Dtype::kFloat32);
-}
-
-}  // namespace spotter::ode_support
+}  // namespace spotter::planar

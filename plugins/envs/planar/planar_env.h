@@ -1,7 +1,7 @@
-// What the four MuJoCo-task envs share on top of a PlanarModel: the spaces, the episode clock,
-// the random stream, the generalized state (qpos/qvel in Gymnasium's order, written through
-// forward kinematics), bit-exact SaveState/LoadState, and the substep loop. Each env adds its
-// reset noise, observation, reward, termination, signals and restoring actions.
+// What the four MuJoCo-task envs share on top of their physics (either backend): the spaces, the
+// episode clock, the random stream, the generalized state (qpos/qvel in Gymnasium's order, written
+// through forward kinematics), bit-exact SaveState/LoadState, and the substep loop. Each env adds
+// its reset noise, observation, reward, termination, signals and restoring actions.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "planar_model.h"
+#include "planar_physics.h"
 #include "spotter/env.h"
 #include "spotter/episode.h"
 #include "spotter/rng.h"
 #include "spotter/space.h"
 
-namespace spotter::ode_support {
+namespace spotter::planar {
 
 class PlanarEnv : public Env, public GeneralizedState {
  public:
@@ -29,7 +29,7 @@ class PlanarEnv : public Env, public GeneralizedState {
   int max_episode_steps() const override { return episode_.max_steps(); }
   const std::vector<SignalInfo>& signals() const override { return signals_; }
   GeneralizedState* generalized_state() override { return this; }
-  /// The bodies' raw ODE state, the aux values, the episode clock and the random stream.
+  /// The engine's raw state, the aux values, the episode clock and the random stream.
   bool SaveState(std::string& out) const override;
   void LoadState(const std::string& in) override;
 
@@ -42,19 +42,20 @@ class PlanarEnv : public Env, public GeneralizedState {
 
  protected:
   /// `who` names the env in messages ("env 'hopper'"); `tag` names its saved states;
-  /// `frame_dt` is the control period, split into `substeps` ODE steps (spec.h is set here).
-  PlanarEnv(std::string who, std::string tag, ModelSpec spec, double frame_dt, int substeps,
-            int max_episode_steps, std::vector<std::string> names, Space observation_space,
-            Space action_space, std::vector<SignalInfo> signals);
+  /// `frame_dt` is the control period, split into `substeps` simulation steps (spec.h is set
+  /// here) of the physics `physics` makes.
+  PlanarEnv(std::string who, std::string tag, PhysicsFactory physics, ModelSpec spec,
+            double frame_dt, int substeps, int max_episode_steps, std::vector<std::string> names,
+            Space observation_space, Space action_space, std::vector<SignalInfo> signals);
 
-  /// Runs `substeps` ODE steps with the generalized forces `force` (nq entries) held.
+  /// Runs `substeps` simulation steps with the generalized forces `force` (nq entries) held.
   void Simulate(const double* force);
   /// A generalized-state write happened (SetState, and so every reset): clear derived values.
   virtual void OnStateWritten() {}
 
   const std::string who_;
-  PlanarModel& model() { return *model_; }
-  const PlanarModel& model() const { return *model_; }
+  PlanarPhysics& model() { return *model_; }
+  const PlanarPhysics& model() const { return *model_; }
   /// The current qpos/qvel, read on demand into these buffers.
   void Read() const { model_->GetState(qpos_.data(), qvel_.data()); }
 
@@ -73,12 +74,7 @@ class PlanarEnv : public Env, public GeneralizedState {
   Space observation_space_;
   Space action_space_;
   std::vector<SignalInfo> signals_;
-  std::unique_ptr<PlanarModel> model_;
+  std::unique_ptr<PlanarPhysics> model_;
 };
 
-/// Gymnasium's MuJoCo observation space: Box(-inf, inf, (n,), float64).
-Space UnboundedBox(int n);
-/// Box(low, high, (n,), float32), every entry the same bounds (the ctrlrange).
-Space ControlBox(int n, double low, double high);
-
-}  // namespace spotter::ode_support
+}  // namespace spotter::planar

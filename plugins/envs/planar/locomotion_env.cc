@@ -3,15 +3,22 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ode_support.h"
+#include "env_checks.h"
 #include "spotter/error.h"
 
-namespace spotter::ode_support {
+namespace spotter::planar {
 namespace {
+
+std::vector<std::string> JointNames(const LocomotionSpec& spec) {
+  std::vector<std::string> names;
+  for (std::size_t i = 1; i < spec.model.links.size(); ++i)
+    names.push_back(JointName(spec.model.links[i]));
+  return names;
+}
 
 std::vector<std::string> QNames(const LocomotionSpec& spec) {
   std::vector<std::string> names = {"rootx", "rootz", "rooty"};
-  names.insert(names.end(), spec.joint_names.begin(), spec.joint_names.end());
+  for (const std::string& joint : JointNames(spec)) names.push_back(joint);
   return names;
 }
 
@@ -25,32 +32,32 @@ std::vector<SignalInfo> Signals(const LocomotionSpec& spec) {
       {"torso_angle", "rad",
        "pitch of the torso about +y (rooty), > 0 leaning forward (top toward +x)", 2,
        ends ? r.healthy_angle_low : -inf, ends ? r.healthy_angle_high : inf}};
-  for (std::size_t k = 0; k < spec.joint_names.size(); ++k) {
-    std::string base = spec.joint_names[k];
+  const std::vector<std::string> joints = JointNames(spec);
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    std::string base = joints[k];
     const auto at = base.rfind("_joint");
     if (at != std::string::npos) base.erase(at, 6);
-    s.push_back(
-        {base + "_angle", "rad",
-         "angle of " + spec.joint_names[k] + " about -y, > 0 swinging the lower end forward (+x)",
-         static_cast<int>(3 + k), ends ? r.healthy_state_low : -inf,
-         ends ? r.healthy_state_high : inf});
+    s.push_back({base + "_angle", "rad",
+                 "angle of " + joints[k] + " about -y, > 0 swinging the lower end forward (+x)",
+                 static_cast<int>(3 + k), ends ? r.healthy_state_low : -inf,
+                 ends ? r.healthy_state_high : inf});
   }
   return s;
 }
 
 }  // namespace
 
-LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec)
-    : PlanarEnv(spec.who, spec.tag, spec.model, spec.frame_dt, spec.substeps,
+LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec, PhysicsFactory physics)
+    : PlanarEnv(spec.who, spec.tag, physics, spec.model, spec.frame_dt, spec.substeps,
                 spec.max_episode_steps, QNames(spec),
-                UnboundedBox(static_cast<int>(2 * (3 + spec.joint_names.size())) -
+                UnboundedBox(static_cast<int>(2 * spec.model.links.size() + 4) -
                              (spec.rules.exclude_current_positions_from_observation ? 1 : 0)),
-                ControlBox(static_cast<int>(spec.joint_names.size()), -1, 1), Signals(spec)),
+                ControlBox(static_cast<int>(spec.model.links.size()) - 1, -1, 1), Signals(spec)),
       rules_(spec.rules),
       gear_(spec.gear),
       frame_dt_(spec.frame_dt),
       reward_threshold_(spec.reward_threshold),
-      actuators_(static_cast<int>(spec.joint_names.size())),
+      actuators_(static_cast<int>(spec.model.links.size()) - 1),
       hips_(spec.hip_actuators),
       knees_(spec.knee_actuators) {
   // The rules' ranges must be ranges.
@@ -151,4 +158,4 @@ void LocomotionEnv::RestoringAction(std::size_t index, int direction,
   }
 }
 
-}  // namespace spotter::ode_support
+}  // namespace spotter::planar

@@ -1,4 +1,4 @@
-// The rules Gymnasium's Hopper-v5 and Walker2d-v5 share, on a PlanarModel with a free planar
+// The rules Gymnasium's Hopper-v5 and Walker2d-v5 share, on a planar robot with a free planar
 // root (rootx, rootz, rooty) and one motor per hinge: the observation (qpos[1:] or qpos, then
 // clip(qvel, -10, 10)), the reward forward_reward_weight * dx/dt + healthy_reward * healthy -
 // ctrl_cost_weight * sum(action^2), the health test (strict inequalities on torso z, torso
@@ -14,7 +14,7 @@
 
 #include "planar_env.h"
 
-namespace spotter::ode_support {
+namespace spotter::planar {
 
 struct LocomotionRules {
   double forward_reward_weight = 1;
@@ -30,13 +30,12 @@ struct LocomotionRules {
 };
 
 struct LocomotionSpec {
-  std::string who;  ///< "env 'hopper'".
-  std::string tag;  ///< Saved-state tag, "hopper/1".
-  ModelSpec model;  ///< links[0] the torso; one hinge per further link, each with a motor.
-  std::vector<std::string> joint_names;  ///< The hinges' MuJoCo names ("thigh_joint", ...).
-  double gear = 100;                     ///< Every motor's gear; ctrlrange [-1, 1].
+  std::string who;    ///< "env 'hopper'".
+  std::string tag;    ///< Saved-state tag, "hopper/1".
+  ModelSpec model;    ///< links[0] the torso; one hinge per further link, each with a motor.
+  double gear = 100;  ///< Every motor's gear; ctrlrange [-1, 1].
   double frame_dt = 0.008;
-  int substeps = 4;
+  int substeps = 4;  ///< Simulation steps per control period (MuJoCo: the frame skip).
   int max_episode_steps = 1000;
   double reward_threshold = 0;
   /// Actuators that raise the torso's pitch (the hips) and its height (the knees) with +1.
@@ -54,7 +53,7 @@ class LocomotionEnv : public PlanarEnv {
   void RestoringAction(std::size_t index, int direction, Eigen::VectorXd& action) const override;
 
  protected:
-  explicit LocomotionEnv(const LocomotionSpec& spec);
+  LocomotionEnv(const LocomotionSpec& spec, PhysicsFactory physics);
 
  private:
   bool Healthy() const;  ///< On qpos_/qvel_ as last read.
@@ -67,4 +66,4 @@ class LocomotionEnv : public PlanarEnv {
   std::vector<int> hips_, knees_;
 };
 
-}  // namespace spotter::ode_support
+}  // namespace spotter::planar

@@ -1,0 +1,28 @@
+#include "mujoco_hopper.h"
+
+#include "mujoco_model.h"
+#include "robots.h"
+#include "spotter/plugin.h"
+
+namespace spotter::envs {
+namespace {
+
+planar::LocomotionSpec Spec(const ParamValues& v) {
+  planar::LocomotionSpec s = planar::HopperSpec(v);
+  s.who = "env 'mujoco-hopper'";
+  s.tag = "mujoco-hopper/1";
+  s.substeps = s.model.mujoco.frame_skip;
+  return s;
+}
+
+}  // namespace
+
+ParamSchema MujocoHopper::Schema() { return planar::HopperSchema(); }
+
+MujocoHopper::MujocoHopper(const ParamValues& values)
+    : LocomotionEnv(Spec(values), mujoco_support::MakeMujocoPhysics) {}
+
+}  // namespace spotter::envs
+
+SPOTTER_PLUGIN(spotter::envs::MujocoHopper, kEnv, "mujoco-hopper", "1.0.0",
+               "Gymnasium Hopper-v5 (hop forward on one leg without falling) simulated on MuJoCo")
