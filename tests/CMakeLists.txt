@@ -138,3 +138,18 @@ target_link_libraries(limits_tests PRIVATE spotter_warnings GTest::gtest_main GT
 target_compile_definitions(limits_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
 add_dependencies(limits_tests spotter)
 gtest_discover_tests(limits_tests TEST_PREFIX "limits." DISCOVERY_MODE PRE_TEST)
+
+# The fidelity suite: the ODE ports against the MuJoCo backend (when MuJoCo is built).
+if(SPOTTER_WITH_MUJOCO)
+  add_executable(fidelity_tests fidelity/fidelity_test.cc)
+  target_link_libraries(fidelity_tests PRIVATE spotter_core spotter-planar spotter_warnings
+                        GTest::gtest_main)
+  target_compile_definitions(fidelity_tests PRIVATE
+    SPOTTER_ODE_HOPPER="$<TARGET_FILE:spotter-env-hopper>"
+    SPOTTER_MUJOCO_HOPPER="$<TARGET_FILE:spotter-env-mujoco-hopper>"
+    SPOTTER_ODE_WALKER2D="$<TARGET_FILE:spotter-env-walker2d>"
+    SPOTTER_MUJOCO_WALKER2D="$<TARGET_FILE:spotter-env-mujoco-walker2d>")
+  add_dependencies(fidelity_tests spotter-env-hopper spotter-env-mujoco-hopper
+                   spotter-env-walker2d spotter-env-mujoco-walker2d)
+  gtest_discover_tests(fidelity_tests TEST_PREFIX "fidelity." DISCOVERY_MODE PRE_TEST)
+endif()

@@ -1,7 +1,7 @@
 // spotter train --env E --agent A [--boundary B] [--intervention I[,I...]] [--set P.K=V]...
 //               [--config FILE.yaml] --steps N [--seed S] [--out DIR] [--eval-every N]
 //               [--eval-episodes N] [--threads N] [--checkpoint-every N] [--resume DIR]
-// spotter eval [--run] DIR [--episodes N]
+// spotter eval [--run] DIR [--episodes N] [--env NAME] [--set env.KEY=VALUE ...]
 //
 // A YAML config holds the same keys as the command line (the grammar and the defaults are
 // core's: spotter/run_config.h); the command line wins over it, and its --set values come after
@@ -180,20 +180,29 @@ int RunEval(const std::vector<std::string>& args) {
   CommonOptions common;
   std::string run;
   int episodes = 100;
+  std::string env;
+  std::vector<std::string> sets;
   po::options_description desc("options");
   desc.add_options()("run", po::value(&run)->required(), "run folder (positional)")(
-      "episodes", po::value(&episodes)->default_value(100), "deterministic episodes to run");
+      "episodes", po::value(&episodes)->default_value(100), "deterministic episodes to run")(
+      "env", po::value(&env),
+      "evaluate on this env instead of the run's (same spaces: another backend of the task)")(
+      "set", po::value(&sets)->composing(), "env.KEY=VALUE for --env (repeatable)");
   AddCommonOptions(desc, common);
   po::positional_options_description positional;
   positional.add("run", 1);
   po::variables_map vm;
-  if (Parse(args, desc, "usage: spotter eval DIR [--episodes N]", vm, &positional)) return 0;
+  if (Parse(args, desc, "usage: spotter eval DIR [--episodes N] [--env NAME]", vm, &positional))
+    return 0;
+  if (env.empty() && !sets.empty()) throw UsageError("--set needs --env: it sets that env's keys");
   RunFolder(run).RequireRun();
   auto registry = LoadRegistry(common, std::cerr);
   LoadRecordedPlugins(*registry, run);
-  const EvalSummary s = EvaluateRun(*registry, run, episodes);
-  std::cout << "eval " << run << " (" << s.checkpoint.filename().string() << "): mean return "
-            << FormatDouble(std::round(s.mean_return * 1000) / 1000) << " ± "
+  std::optional<PluginChoice> choice;
+  if (!env.empty()) choice = PluginChoice{env, SplitSettings(sets, {"env"}).env};
+  const EvalSummary s = EvaluateRun(*registry, run, episodes, choice);
+  std::cout << "eval " << run << " (" << s.checkpoint.filename().string() << ", env '" << s.env
+            << "'): mean return " << FormatDouble(std::round(s.mean_return * 1000) / 1000) << " ± "
             << FormatDouble(std::round(s.std_return * 1000) / 1000) << " over " << s.episodes
             << " episodes, mean length " << FormatDouble(std::round(s.mean_length * 10) / 10)
             << '\n';

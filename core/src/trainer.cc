@@ -614,7 +614,30 @@ void LoadRecordedPlugins(Registry& registry, const fs::path& out) {
   }
 }
 
-EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episodes) {
+namespace {
+
+/// The env an evaluation runs on: `choice`, else the run's; another env must have the run's
+/// spaces (the agent's networks are sized by them).
+PluginPtr<Env> EvaluationEnv(const Registry& registry, const RunConfig& config,
+                             const std::optional<PluginChoice>& choice) {
+  auto recorded = registry.Create<PluginKind::kEnv>(config.env.name, config.env.settings);
+  if (!choice) return recorded;
+  auto env = registry.Create<PluginKind::kEnv>(choice->name, choice->settings);
+  const std::string have =
+      Describe(env->observation_space()) + " -> " + Describe(env->action_space());
+  const std::string need =
+      Describe(recorded->observation_space()) + " -> " + Describe(recorded->action_space());
+  SPOTTER_THROW_UNLESS(have == need, ParamError,
+                       Who(PluginKind::kEnv, choice->name) + " has spaces " + have +
+                           "; the run's agent was trained on " +
+                           Who(PluginKind::kEnv, config.env.name) + " with " + need);
+  return env;
+}
+
+}  // namespace
+
+EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episodes,
+                        const std::optional<PluginChoice>& env_choice) {
   SPOTTER_THROW_UNLESS(episodes > 0, ParamError,
                        "episodes = " + std::to_string(episodes) +
                            " is not allowed; it must be "
@@ -628,12 +651,13 @@ EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episo
                 "' has no checkpoint (checkpoints/final or latest)");
   }
   summary.checkpoint = *checkpoint;
-  auto env = registry.Create<PluginKind::kEnv>(config.env.name, config.env.settings);
+  auto env = EvaluationEnv(registry, config, env_choice);
+  summary.env = env_choice ? env_choice->name : config.env.name;
   auto agent = registry.Create<PluginKind::kAgent>(config.agent.name, config.agent.settings);
   agent->Initialize({env->observation_space(), env->action_space(),
                      DeriveSeed(config.seed, kAgentSeedStream), config.steps, config.threads});
   agent->Load(RunFolder::AgentDir(*checkpoint));
-  const EvalRow row = *EvaluateEpisodes(*env, Who(PluginKind::kEnv, config.env.name), *agent,
+  const EvalRow row = *EvaluateEpisodes(*env, Who(PluginKind::kEnv, summary.env), *agent,
                                         Who(PluginKind::kAgent, config.agent.name),
                                         DeriveSeed(config.seed, kEvalSeedStream), episodes);
   summary.mean_return = row.mean_return;

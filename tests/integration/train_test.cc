@@ -229,10 +229,29 @@ TEST(Train, EvalReportsMeanAndStdOfTheFinalCheckpoint) {
   ASSERT_EQ(Spotter(Train(out, "--steps 1000")).code, 0);
   const auto o = Spotter("eval --run '" + out.string() + "' --episodes 7");
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_THAT(o.out, HasSubstr("(final): mean return "));
+  EXPECT_THAT(o.out, HasSubstr("(final, env 'cartpole'): mean return "));
   EXPECT_THAT(o.out, HasSubstr(" over 7 episodes"));
   const auto again = Spotter("eval --run '" + out.string() + "' --episodes 7");
   EXPECT_EQ(o.out, again.out);
+}
+
+// A policy held against another env of the same spaces (another backend of the task, or other
+// settings); an env of other spaces is refused naming both, and --set needs --env.
+TEST(Train, EvalRunsTheRunsPolicyOnAnotherEnvOfTheSameSpaces) {
+  const auto out = RunDir("eval-other");
+  ASSERT_EQ(Spotter(Train(out, "--steps 1000")).code, 0);
+  const auto o = Spotter("eval '" + out.string() +
+                         "' --episodes 3 --env cartpole --set env.max_episode_steps=5");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("env 'cartpole'"));
+  EXPECT_THAT(o.out, HasSubstr("mean length 5"));
+  const auto wrong = Spotter("eval '" + out.string() + "' --env pendulum");
+  EXPECT_EQ(wrong.code, 2) << wrong.err;
+  EXPECT_THAT(wrong.err, HasSubstr("env 'pendulum' has spaces"));
+  EXPECT_THAT(wrong.err, HasSubstr("trained on env 'cartpole'"));
+  const auto lone = Spotter("eval '" + out.string() + "' --set env.max_episode_steps=5");
+  EXPECT_EQ(lone.code, 2);
+  EXPECT_THAT(lone.err, HasSubstr("--set needs --env"));
 }
 
 TEST(Train, ConfigFileGivesTheSameKeysAndTheCommandLineWins) {

@@ -75,15 +75,18 @@ SPOTTER_API void LoadRecordedPlugins(Registry& registry, const std::filesystem::
 
 /// Mean and standard deviation of the task return of `episodes` deterministic episodes of the
 /// final (else the latest) checkpoint of run `out`, on an env without boundary, seeded like the
-/// run's evaluations.
+/// run's evaluations. The env is the run's, or `env` when given (another backend of the same
+/// task, say: a policy trained on ODE evaluated on MuJoCo); its observation and action spaces
+/// must be the run's env's.
 struct EvalSummary {
   double mean_return = 0.0;
   double std_return = 0.0;
   double mean_length = 0.0;
   int episodes = 0;
   std::filesystem::path checkpoint;
+  std::string env;  ///< The env the episodes ran on.
 };
 SPOTTER_API EvalSummary EvaluateRun(const Registry& registry, const std::filesystem::path& out,
-                                    int episodes);
+                                    int episodes, const std::optional<PluginChoice>& env = {});
 
 }  // namespace spotter

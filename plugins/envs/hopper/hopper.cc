@@ -11,9 +11,10 @@ namespace {
 planar::LocomotionSpec Spec(const ParamValues& v) {
   planar::LocomotionSpec s = planar::HopperSpec(v);
   s.who = "env 'hopper'";
-  s.tag = "hopper/1";
+  s.tag = "hopper/2";  // 2: MuJoCo-matched limits and contacts
   s.substeps = static_cast<int>(v.GetInt("substeps"));
-  s.model.contacts.ode_cfm = v.GetDouble("contact_cfm");
+  s.model.contacts.ode_stiffness = v.GetDouble("contact_stiffness");
+  s.model.contacts.ode_damping = v.GetDouble("contact_damping");
   return s;
 }
 
@@ -21,11 +22,16 @@ planar::LocomotionSpec Spec(const ParamValues& v) {
 
 ParamSchema Hopper::Schema() {
   return planar::HopperSchema()
-      .Int("substeps", 4, "", "ODE dWorldStep calls per 0.008 s step (MuJoCo: 4 RK4 steps)")
+      .Int("substeps", 2, "",
+           "ODE dWorldStep calls per 0.008 s step (MuJoCo: 4 RK4 steps of 2 ms; 2 steps of 4 ms "
+           "match it in the fidelity suite at 3x its speed)")
       .Range(1, 1000)
-      .Double("contact_cfm", planar::HopperModel().contacts.ode_cfm, "",
-              "ODE soft CFM of each contact point (ERP 0.2); 1e-3 sinks a standing hopper ~0.8 mm")
-      .Range(1e-7, 1);
+      .Double("contact_stiffness", planar::HopperModel().contacts.ode_stiffness, "N/m",
+              "stiffness of each ODE contact point's normal spring (MuJoCo-matched)")
+      .Range(1, 1e9)
+      .Double("contact_damping", planar::HopperModel().contacts.ode_damping, "N s/m",
+              "damping of each ODE contact point's normal spring (MuJoCo-matched)")
+      .Range(0, 1e9);
 }
 
 Hopper::Hopper(const ParamValues& values)
@@ -33,5 +39,5 @@ Hopper::Hopper(const ParamValues& values)
 
 }  // namespace spotter::envs
 
-SPOTTER_PLUGIN(spotter::envs::Hopper, kEnv, "hopper", "1.0.0",
+SPOTTER_PLUGIN(spotter::envs::Hopper, kEnv, "hopper", "2.0.0",
                "Gymnasium Hopper-v5 (hop forward on one leg without falling) simulated on ODE")

@@ -149,8 +149,9 @@ TEST(Hopper, ObservationIsQposWithoutXThenClippedQvel) {
 }
 
 // At qpos0 without noise the hopper is 4 cm above the floor and every body falls freely during
-// the first step: ODE's semi-implicit Euler over 4 substeps of 2 ms lowers the torso by
-// 10 g h^2 (exactly), 7.8e-5 m more than the exact 0.5 g t^2 of MuJoCo's RK4.
+// the first step: ODE's semi-implicit Euler over 2 substeps of 4 ms lowers the torso by
+// 3 g (2 h)^2 = 12 g h^2 (exactly), 1.6e-4 m more than the exact 0.5 g t^2 = 8 g h^2 of
+// MuJoCo's RK4 (h = 2 ms, MuJoCo's timestep).
 TEST(Hopper, FirstStepIsAFreeFall) {
   auto env = Make({{"reset_noise_scale", "0"}});
   Eigen::VectorXd obs;
@@ -159,10 +160,8 @@ TEST(Hopper, FirstStepIsAFreeFall) {
   EXPECT_EQ(obs, Vec({1.25, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}));
   env->Step(Eigen::VectorXd::Zero(3), r);
   const Q q = Get(*env);
-  EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 1e-4);
-  // ODE's semi-implicit Euler lowers it by 10 g h^2 over 4 substeps, MuJoCo's RK4 by the exact
-  // 0.5 g t^2 = 8 g h^2.
-  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 10) * kG * kH * kH, 1e-9);
+  EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 2e-4);
+  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 12) * kG * kH * kH, 1e-9);
   EXPECT_NEAR(q.vel[1], -kG * kDt, 1e-9);
   EXPECT_NEAR(q.pos[0], 0, 1e-12);
   for (int i = 2; i < 6; ++i) EXPECT_NEAR(q.pos[i], 0, 1e-9) << i;
@@ -170,21 +169,18 @@ TEST(Hopper, FirstStepIsAFreeFall) {
   EXPECT_NEAR(r.reward, 1.0, 1e-9);  // healthy, no forward motion, no control
 }
 
-// A standing hopper rests on its foot sunk by about MuJoCo's static penetration: MuJoCo holds it
-// 0.2 mm above the floor (0.8 mm of penetration inside the 1 mm margin); the port's floor is
-// 1 mm higher and ODE's contact spring sinks the foot into it by a similar amount. Measured:
-// 0.13 mm above z = 0, at rest.
+// A standing hopper sinks into the floor as on MuJoCo: Gymnasium's model (contact solimp 0.8,
+// the pyramidal cone at mu = 2, a 1 mm margin) lets it settle about 3.9 mm below z = 0; after
+// 30 steps it is still sinking slowly. Measured at step 30: ODE -2.83 mm, MuJoCo -2.91 mm.
 TEST(Hopper, StandsOnTheFloorWithMujocosPenetration) {
-  if (kMujoco)
-    GTEST_SKIP() << "the two engines' resting penetration is compared in the fidelity suite";
   auto env = SettledHopper(30);
   const Q q = Get(*env);
   const double gap = FootCentre(q.pos)[1] - 0.06;  // the foot's underside above z = 0
-  std::printf("standing: torso z %.6f m, foot underside %.4f mm above z = 0 (MuJoCo: +0.2 mm)\n",
-              q.pos[1], gap * 1e3);
-  EXPECT_GT(gap, -0.2e-3);
-  EXPECT_LT(gap, 0.6e-3);
-  EXPECT_LT(std::abs(q.vel[1]), 1e-3);
+  std::printf("standing: torso z %.6f m, foot underside %.4f mm above z = 0\n", q.pos[1],
+              gap * 1e3);
+  EXPECT_GT(gap, -3.5e-3);
+  EXPECT_LT(gap, -2.2e-3);
+  EXPECT_LT(std::abs(q.vel[1]), 0.015);
 }
 
 // The friction check of docs/envs.md section 8, as a velocity: the env takes no external force,
@@ -210,7 +206,6 @@ TEST(Hopper, FootDoesNotSlideUnderASmallPush) {
 }
 
 TEST(Hopper, JointsStayWithinTheirLimitsUnderRandomActions) {
-  if (kMujoco) GTEST_SKIP() << "the two engines' limit overshoot is compared in the fidelity suite";
   auto env = Make({{"terminate_when_unhealthy", "false"}, {"max_episode_steps", "300"}});
   Eigen::VectorXd obs, action;
   StepResult r;
@@ -228,8 +223,10 @@ TEST(Hopper, JointsStayWithinTheirLimitsUnderRandomActions) {
     }
     if (r.terminated || r.truncated) env->Reset(std::nullopt, obs);
   }
+  // MuJoCo's soft limits (and the ODE stops matched to them) let an impact in by about v / B
+  // (B = 105 /s). Measured: ODE 0.069 rad, MuJoCo 0.091 rad.
   std::printf("worst joint-limit violation under random actions: %.4f rad\n", worst);
-  EXPECT_LT(worst, 0.03);
+  EXPECT_LT(worst, 0.12);
 }
 
 TEST(Hopper, TerminatesWhenUnhealthyWithoutTheHealthyReward) {

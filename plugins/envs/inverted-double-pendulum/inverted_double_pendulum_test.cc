@@ -134,8 +134,8 @@ TEST(InvertedDoublePendulum, ConstraintEntryIsTheSliderLimitForce) {
   StepResult r;
   env->Reset(0, obs);
   Set(*env, {Vec({0.95, 0, 0}), Vec({2, 0, 0})});
-  env->Step(Vec({1}), r);  // into the +0.99 stop: the stop pushes back (-x)
-  EXPECT_LT(r.observation[0], kMujoco ? 1.02 : 1.0);  // MuJoCo's soft limit lets it in further
+  env->Step(Vec({1}), r);             // into the +0.99 stop: the stop pushes back (-x)
+  EXPECT_LT(r.observation[0], 1.02);  // the soft limit lets it in: ODE 1.005, MuJoCo 1.010
   EXPECT_EQ(r.observation[8], -10.0);
   env->Reset(0, obs);
   Set(*env, {Vec({-0.95, 0, 0}), Vec({-2, 0, 0})});

@@ -110,3 +110,22 @@ TEST(Mjcf, IsTheSameTextForTheSameSpec) {
 }
 
 }  // namespace
+
+namespace {
+
+// The scale MuJoCo's limit softness refers to (dof_invweight0) is the diagonal of the inverse
+// mass matrix at qpos0, which planar::InverseWeights computes from the table for the ODE port.
+TEST(MujocoModel, InverseWeightsAreMujocosDofInvweight0) {
+  for (const ModelSpec& spec :
+       {spotter::planar::HopperModel(), spotter::planar::Walker2dModel(),
+        spotter::planar::InvertedPendulumModel(), spotter::planar::InvertedDoublePendulumModel()}) {
+    MujocoModel model("test", WithStep(spec, 0.002));
+    const std::vector<double> weights = spotter::planar::InverseWeights(spec);
+    ASSERT_EQ(static_cast<int>(weights.size()), model.model()->nv) << spec.name;
+    for (int k = 0; k < model.model()->nv; ++k) {
+      EXPECT_NEAR(weights[k] / model.model()->dof_invweight0[k], 1.0, 1e-6) << spec.name << k;
+    }
+  }
+}
+
+}  // namespace

@@ -53,10 +53,11 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
   dWorldSetGravity(world_, spec_.gravity.x, spec_.gravity.z, 0);
   contact_group_ = dJointGroupCreate(0);
 
+  // The stops' softness is scaled as MuJoCo scales a limit's: by the joint's inverse weight at
+  // qpos0 (the diagonal of the inverse mass matrix, armature included).
+  const std::vector<double> weights = planar::InverseWeights(spec_);
   // Bodies at qpos0, identity orientation, centre of mass at the capsule centre. The capsule's
   // mass is built along the body's z and turned onto the link's direction in the plane.
-  double total_mass = 0;
-  std::vector<double> mass(links.size()), inertia(links.size());
   for (std::size_t i = 0; i < links.size(); ++i) {
     const LinkSpec& l = links[i];
     Link link;
@@ -71,10 +72,6 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
     link.body = dBodyCreate(world_);
     dBodySetMass(link.body, &m);
     dBodySetPosition(link.body, link.centre0.x, link.centre0.z, 0);
-    mass[i] = m.mass;
-    // The inertia about the plane's normal (ODE z), the transverse one.
-    inertia[i] = m.I[2 * 4 + 2];
-    total_mass += m.mass;
     if (l.collides) {
       link.geom = dCreateCapsule(nullptr, l.radius, length);
       dGeomSetBody(link.geom, link.body);
@@ -92,7 +89,8 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
       dJointSetSliderParam(root_joint_, dParamLoStop, spec_.slider_lower);
     if (std::isfinite(spec_.slider_upper))
       dJointSetSliderParam(root_joint_, dParamHiStop, spec_.slider_upper);
-    SetSoftStop(root_joint_, true, spec_.h, spec_.limits, total_mass);
+    slider_inertia_ = 1 / weights[0];
+    SetSoftStop(root_joint_, true, spec_.h, spec_.limits, slider_inertia_);
     dJointSetFeedback(root_joint_, &slider_feedback_);
   } else {
     root_joint_ = dJointCreatePlane2D(world_, nullptr);
@@ -110,9 +108,8 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
     dJointSetHingeAxis(link.hinge, 0, 0, -l.axis);
     if (std::isfinite(l.lower)) dJointSetHingeParam(link.hinge, dParamLoStop, l.lower);
     if (std::isfinite(l.upper)) dJointSetHingeParam(link.hinge, dParamHiStop, l.upper);
-    const Vec2 arm = Sub(link.centre0, l.anchor);
-    const double about_anchor = inertia[i] + mass[i] * (arm.x * arm.x + arm.z * arm.z);
-    SetSoftStop(link.hinge, false, spec_.h, spec_.limits, about_anchor + l.armature);
+    link.stop_inertia = 1 / weights[root_dofs() + i - 1];
+    SetSoftStop(link.hinge, false, spec_.h, spec_.limits, link.stop_inertia);
     if (l.armature > 0) {
       link.motor = dJointCreateAMotor(world_, nullptr);
       dJointAttach(link.motor, link.body, parent);
@@ -127,6 +124,8 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
   // The contact pairs: every colliding link with the floor, and non-adjacent colliding links
   // with each other when the model allows it; friction is the max of the two geoms.
   const planar::ContactSpec& c = spec_.contacts;
+  contact_erp_ = spec_.h * c.ode_stiffness / (spec_.h * c.ode_stiffness + c.ode_damping);
+  contact_cfm_ = 1 / (spec_.h * c.ode_stiffness + c.ode_damping);
   if (c.floor) {
     // MuJoCo's margin holds the bodies that much higher above the floor.
     floor_ = dCreatePlane(nullptr, 0, 1, 0, c.margin);
@@ -223,13 +222,19 @@ void PlanarModel::Step(const double* force) {
   // Actuation and damping, explicit for this step.
   if (spec_.root == RootType::kSliderX) {
     const dBodyID root = links_[0].body;
-    const double f = force[0] - spec_.slider_damping * dBodyGetLinearVel(root)[0];
+    const double x = dJointGetSliderPosition(root_joint_);
+    const double v = dBodyGetLinearVel(root)[0];
+    const double f = force[0] - spec_.slider_damping * v +
+                     StopDamping(x, v, spec_.slider_lower, spec_.slider_upper, slider_inertia_);
     if (f != 0) dBodyAddForce(root, f, 0, 0);
   }
   for (std::size_t i = 1; i < links_.size(); ++i) {
     const Link& link = links_[i];
     const double qdot = dJointGetHingeAngleRate(link.hinge);
-    const double torque = force[root_dofs() + i - 1] - spec_.links[i].damping * qdot;
+    const LinkSpec& l = spec_.links[i];
+    const double torque =
+        force[root_dofs() + i - 1] - l.damping * qdot +
+        StopDamping(dJointGetHingeAngle(link.hinge), qdot, l.lower, l.upper, link.stop_inertia);
     if (torque != 0) dJointAddHingeTorque(link.hinge, torque);
     // The armature motor holds the current joint speed against a compliance of h / armature.
     if (link.motor != nullptr) dJointSetAMotorParam(link.motor, dParamVel, qdot);
@@ -245,8 +250,8 @@ void PlanarModel::Step(const double* force) {
       dContact contact{};
       contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       contact.surface.mu = pair.mu;
-      contact.surface.soft_erp = spec_.contacts.ode_erp;
-      contact.surface.soft_cfm = spec_.contacts.ode_cfm;
+      contact.surface.soft_erp = contact_erp_;
+      contact.surface.soft_cfm = contact_cfm_;
       contact.geom = points[k];
       const dJointID j = dJointCreateContact(world_, contact_group_, &contact);
       dJointAttach(j, dGeomGetBody(points[k].g1), dGeomGetBody(points[k].g2));
@@ -261,6 +266,17 @@ void PlanarModel::Step(const double* force) {
   dWorldStep(world_, spec_.h);
   dJointGroupEmpty(contact_group_);
   slider_limit_force_ = stop_engaged ? slider_feedback_.f1[0] : 0.0;
+}
+
+double PlanarModel::StopDamping(double q, double v, double lower, double upper,
+                                double inertia) const {
+  // Engaged as ODE engages a stop (at or past it), and only while moving further in: see
+  // LimitSoftness in the header for the algebra.
+  const bool into = (q <= lower && v < 0) || (q >= upper && v > 0);
+  if (!into) return 0;
+  const double d = spec_.limits.dmax;
+  const double b = 2 / (spec_.limits.dmax * spec_.limits.timeconst);
+  return inertia * d / (1 - d) * (1 / spec_.h - b) * v;
 }
 
 void PlanarModel::LinkPose(int i, double& x, double& z, double& pitch) const {

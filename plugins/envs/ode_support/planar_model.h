@@ -18,11 +18,34 @@
 // bodies each substep. Armature (reflected rotor inertia) is a user-mode dAMotor per joint with
 // FMax = inf, CFM = h / armature and its target speed set to the joint's current rate before
 // every substep: the motor then resists a change of joint speed with a torque -armature * qddot,
-// exactly the extra diagonal entry MuJoCo adds to the mass matrix. Joint limits are ODE stops
-// softened to MuJoCo's soft-constraint impedance (see LimitSoftness). Contacts come from an
-// explicit list of geom pairs (the filters: which links touch the floor, which touch each
-// other), with the pair's friction (the max of the two geoms, as MuJoCo mixes it), ODE's
-// friction pyramid (dContactApprox1, MuJoCo's pyramidal cone) and soft ERP/CFM.
+// exactly the extra diagonal entry MuJoCo adds to the mass matrix.
+//
+// Joint limits, matched to MuJoCo's. A violated MuJoCo limit (planar_spec.h's LimitSoftness)
+// gives the joint the acceleration (1 - d) a0 + d (-B v - K d r): a0 the acceleration without
+// the limit, r the violation, v its rate, B = 2 / (dmax tc), K = 1 / (dmax tc)^2. An ODE stop
+// row with CFM = h (1 - d) / (d I) and ERP = h^2 K d gives
+// (1 - d') a0 + d' (-v / h - K d r), d' = A / (A + (1 - d) / (d I)) with A the joint's true
+// inverse inertia at this instant (the LCP's diagonal). MuJoCo scales its regularizer the same
+// way by the inverse weight at qpos0, so with 1 / I = that weight (planar::InverseWeights, equal
+// to MuJoCo's dof_invweight0: tested) d' is MuJoCo's effective impedance in every pose: the same
+// leak of the pushing force and the same stiffness,
+// but a damping of 1 / h = 500 /s where MuJoCo has B = 105 /s, so an ODE stop swallows an
+// impact within a substep that MuJoCo lets in by about v / B (0.05 against 0.40 rad for a
+// walker's ankle in flight). While the joint moves further into a stop, an extra torque
+// I d / (1 - d) (1 / h - B) v on the joint (StopDamping) turns ODE's 1 / h into MuJoCo's B
+// exactly, since the stop row passes (1 - d') of it on and (1 - d') I d / (1 - d) A = d': the
+// overshoot then matches MuJoCo's
+// (the fidelity suite, tests/fidelity). Moving out of a stop it is left alone: there the row
+// could let go and the torque would act in full.
+//
+// Contacts come from an explicit list of geom pairs (the filters: which links touch the floor,
+// which touch each other), with the pair's friction (the max of the two geoms, as MuJoCo mixes
+// it) and ODE's friction pyramid (dContactApprox1, MuJoCo's pyramidal cone). The floor is raised
+// by MuJoCo's contact margin. Each contact point's normal row is a spring and damper
+// (ContactSpec's ode_stiffness, ode_damping; as ODE's ERP = h kp / (h kp + kd),
+// CFM = 1 / (h kp + kd)), calibrated per robot so that it rests as deep in the floor and
+// rebounds from a drop as high as on MuJoCo, whose contact impedance on a pyramidal cone has
+// no closed form worth copying here.
 #pragma once
 
 #include <ode/ode.h>
@@ -80,12 +103,17 @@ class PlanarModel final : public planar::PlanarPhysics {
   void Restore(const std::vector<double>& saved) override;
 
  private:
+  /// The extra force along a stopped joint that gives its stop MuJoCo's damping (see above): 0
+  /// unless the joint is at or past a stop and moving further in.
+  double StopDamping(double q, double v, double lower, double upper, double inertia) const;
+
   struct Link {
     dBodyID body = nullptr;
     dGeomID geom = nullptr;
     dJointID hinge = nullptr;  // to the parent
     dJointID motor = nullptr;  // armature
     Vec2 centre0;              // capsule centre at qpos0
+    double stop_inertia = 0;   // the inertia the hinge's stop is tuned for (about the anchor)
   };
   struct Pair {
     dGeomID a, b;
@@ -98,6 +126,10 @@ class PlanarModel final : public planar::PlanarPhysics {
   dJointID root_joint_ = nullptr;  // slider or Plane2D
   dJointFeedback slider_feedback_{};
   double slider_limit_force_ = 0;
+  double slider_inertia_ = 0;
+  // A contact point's spring as ODE's soft ERP and CFM: ERP = h kp / (h kp + kd),
+  // CFM = 1 / (h kp + kd).
+  double contact_erp_ = 0, contact_cfm_ = 0;  // the moving mass the slider's stop is tuned for
   std::vector<Link> links_;
   std::vector<Pair> pairs_;
   int last_contacts_ = 0;

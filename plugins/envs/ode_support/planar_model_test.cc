@@ -100,7 +100,8 @@ TEST(PlanarModel, ContactsHaveCoulombFriction) {
   m.links = {foot};
   m.contacts.floor = true;
   m.contacts.floor_friction = 1.0;
-  m.contacts.ode_cfm = 1e-3;
+  m.contacts.ode_stiffness = 1e5;
+  m.contacts.ode_damping = 800;
   double pushed[3];
   const double forces[3] = {5, 60, 150};
   for (int k = 0; k < 3; ++k) {

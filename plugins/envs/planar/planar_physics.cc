@@ -1,5 +1,6 @@
 #include "planar_physics.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <utility>
 
@@ -28,6 +29,48 @@ LinkSpec LegLink(const char* name, Vec2 from, Vec2 to, double radius, int parent
 
 std::string JointName(const LinkSpec& link) {
   return link.joint.empty() ? link.name + "_joint" : link.joint;
+}
+
+std::vector<double> InverseWeights(const ModelSpec& spec) {
+  // Each link's centre velocity (x, z) and rate are linear in qdot: rows of a Jacobian built
+  // outward from the root at qpos0; M = sum_i J_i^T diag(m_i, m_i, I_i) J_i plus the armature.
+  const auto& links = spec.links;
+  const int root = spec.root == RootType::kSliderX ? 1 : 3;
+  const int n = root + static_cast<int>(links.size()) - 1;
+  std::vector<Eigen::MatrixXd> jac(links.size(), Eigen::MatrixXd::Zero(3, n));
+  jac[0](0, 0) = 1;
+  if (root == 3) {
+    jac[0](1, 1) = 1;
+    jac[0](2, 2) = 1;
+  }
+  Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(n, n);
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const LinkSpec& l = links[i];
+    const Vec2 c = Centre(l);
+    if (i > 0) {
+      // The parent's motion carried to this centre, plus this hinge's turn about its anchor.
+      const Eigen::MatrixXd& p = jac[l.parent];
+      const Vec2 d = Sub(c, Centre(links[l.parent]));
+      jac[i].row(0) = p.row(0) + d.z * p.row(2);
+      jac[i].row(1) = p.row(1) - d.x * p.row(2);
+      jac[i].row(2) = p.row(2);
+      const int k = root + static_cast<int>(i) - 1;
+      const Vec2 a = Sub(c, l.anchor);
+      jac[i](0, k) += l.axis * a.z;
+      jac[i](1, k) -= l.axis * a.x;
+      jac[i](2, k) += l.axis;
+      mass(k, k) += l.armature;
+    }
+    const double length = std::hypot(l.to.x - l.from.x, l.to.z - l.from.z);
+    const double r = l.radius, rho = l.density;
+    const double cylinder = rho * M_PI * r * r * length, caps = rho * 4.0 / 3.0 * M_PI * r * r * r;
+    const double transverse = cylinder * (r * r / 4 + length * length / 12) +
+                              caps * (2 * r * r / 5 + length * length / 4 + 3 * length * r / 8);
+    const Eigen::Vector3d inertia(cylinder + caps, cylinder + caps, transverse);
+    mass += jac[i].transpose() * inertia.asDiagonal() * jac[i];
+  }
+  const Eigen::VectorXd diagonal = mass.inverse().diagonal();
+  return std::vector<double>(diagonal.data(), diagonal.data() + n);
 }
 
 Vec2 Rotate(double pitch, Vec2 v) {

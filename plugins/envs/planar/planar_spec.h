@@ -56,7 +56,7 @@ LinkSpec LegLink(const char* name, Vec2 from, Vec2 to, double radius, int parent
 
 /// MuJoCo's soft-constraint parameters of the joint limits: solreflimit = (timeconst, 1),
 /// solimplimit = (dmin, dmax, width). The constrained acceleration of a violated limit is
-/// (1 - d) a0 + d a_ref with a_ref = -B v - K r, K = 1 / (dmax^2 tc^2), B = 2 / (dmax tc), and d
+/// (1 - d) a0 + d a_ref with a_ref = -B v - K d r, K = 1 / (dmax^2 tc^2), B = 2 / (dmax tc), d
 /// rising from dmin to dmax over the first `width` of violation. The ODE backend maps them onto
 /// its stops (plugins/envs/ode_support/planar_model.h says how).
 struct LimitSoftness {
@@ -80,9 +80,11 @@ struct ContactSpec {
   int link_condim = 3;
   double timeconst = 0.02;                        ///< solref = (timeconst, dampratio 1).
   double dmin = 0.9, dmax = 0.95, width = 0.001;  ///< solimp.
-  /// The ODE port's own contact softness (soft ERP and CFM of each contact point); MuJoCo
+  /// The ODE port's contact softness: each contact point's normal row is a spring of this
+  /// stiffness (N/m) and damping (N s/m) (ODE's soft ERP and CFM, set from them), calibrated so
+  /// the robot rests as deep and rebounds as high as on MuJoCo (the fidelity suite); MuJoCo
   /// ignores them.
-  double ode_erp = 0.2, ode_cfm = 1e-3;
+  double ode_stiffness = 1e5, ode_damping = 800;
 };
 
 /// MuJoCo's global options the Gymnasium models set (the rest are MuJoCo's defaults: Newton
@@ -114,6 +116,11 @@ inline Vec2 Add(Vec2 a, Vec2 b) { return {a.x + b.x, a.z + b.z}; }
 inline Vec2 Sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.z - b.z}; }
 /// The centre of a link's capsule at qpos0.
 inline Vec2 Centre(const LinkSpec& l) { return {(l.from.x + l.to.x) / 2, (l.from.z + l.to.z) / 2}; }
+
+/// The diagonal of the inverse joint-space mass matrix at qpos0 (armature included), one entry
+/// per generalized coordinate: what MuJoCo calls dof_invweight0 for slide and hinge joints, and
+/// the scale its joint limits' softness refers to.
+std::vector<double> InverseWeights(const ModelSpec& spec);
 
 /// The hinge name of link i (> 0): its `joint`, or "<name>_joint".
 std::string JointName(const LinkSpec& link);

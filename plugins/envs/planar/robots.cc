@@ -112,8 +112,8 @@ ModelSpec HopperModel() {
   c.timeconst = 0.02;
   c.dmin = c.dmax = 0.8;
   c.width = 0.01;
-  c.ode_erp = 0.2;
-  c.ode_cfm = 1e-3;
+  c.ode_stiffness = 19500;  // matched: rests 3.9 mm into the floor, rebounds 0.16 of a drop
+  c.ode_damping = 560;
   return m;
 }
 
@@ -136,8 +136,8 @@ ModelSpec Walker2dModel() {
   ContactSpec& c = m.contacts;
   c.floor_friction = 0.7;
   c.self_collision = false;
-  c.ode_erp = 0.2;
-  c.ode_cfm = 4e-4;
+  c.ode_stiffness = 45000;  // matched: rests 2.2 mm into the floor, rebounds 0.17-0.18
+  c.ode_damping = 980;
   return m;
 }
 

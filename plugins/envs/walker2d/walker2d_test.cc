@@ -111,7 +111,8 @@ TEST(Walker2d, ObservationIsQposWithoutXThenClippedQvel) {
 }
 
 // As in Hopper, both feet start 4 cm above the floor: the first step is a free fall, lowering
-// the torso by ODE's 10 g h^2, within 1e-4 of MuJoCo's 0.5 g t^2.
+// the torso by ODE's 12 g h^2 (2 substeps of 4 ms), within 2e-4 of MuJoCo's 0.5 g t^2 = 8 g h^2
+// (h = 2 ms).
 TEST(Walker2d, FirstStepIsAFreeFall) {
   auto env = Make({{"reset_noise_scale", "0"}});
   Eigen::VectorXd obs;
@@ -119,19 +120,15 @@ TEST(Walker2d, FirstStepIsAFreeFall) {
   env->Reset(0, obs);
   env->Step(Eigen::VectorXd::Zero(6), r);
   const Q q = Get(*env);
-  EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 1e-4);
-  // ODE's semi-implicit Euler lowers it by 10 g h^2 over 4 substeps, MuJoCo's RK4 by the exact
-  // 0.5 g t^2 = 8 g h^2.
-  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 10) * kG * kH * kH, 1e-9);
+  EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 2e-4);
+  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 12) * kG * kH * kH, 1e-9);
   for (int i = 2; i < 9; ++i) EXPECT_NEAR(q.pos[i], 0, 1e-9) << i;
   EXPECT_NEAR(r.reward, 1.0, 1e-9);
 }
 
-// Landed without noise the walker stands on both (coincident) feet for a while; MuJoCo's static
-// penetration is about 0.4 mm. Measured: 0.40 mm at step 30, at rest.
+// Landed without noise the walker stands on both (coincident) feet for a while, sunk into the
+// floor as on MuJoCo. Measured at step 30: ODE 2.23 mm, MuJoCo 2.17 mm.
 TEST(Walker2d, StandsOnTheFloorWithMujocosPenetration) {
-  if (kMujoco)
-    GTEST_SKIP() << "the two engines' resting penetration is compared in the fidelity suite";
   auto env = Make({{"reset_noise_scale", "0"}});
   Eigen::VectorXd obs;
   StepResult r;
@@ -139,19 +136,16 @@ TEST(Walker2d, StandsOnTheFloorWithMujocosPenetration) {
   for (int t = 0; t < 30; ++t) env->Step(Eigen::VectorXd::Zero(6), r);
   const Q q = Get(*env);
   const double sink = 1.21 - q.pos[1];  // the feet's underside at torso z - 1.21 when straight
-  std::printf("standing: torso z %.6f m, feet %.3f mm into the floor (MuJoCo: about 0.4 mm)\n",
-              q.pos[1], sink * 1e3);
-  EXPECT_GT(sink, 0.2e-3);
-  EXPECT_LT(sink, 0.6e-3);
-  EXPECT_LT(std::abs(q.vel[1]), 1e-3);
+  std::printf("standing: torso z %.6f m, feet %.3f mm into the floor\n", q.pos[1], sink * 1e3);
+  EXPECT_GT(sink, 1.8e-3);
+  EXPECT_LT(sink, 2.6e-3);
+  EXPECT_LT(std::abs(q.vel[1]), 5e-3);
 }
 
-// The light feet hit their +-45 deg stops at up to about 30 rad/s; ODE engages a stop once the
-// joint is past it, so an impact overshoots by about v h before the stop holds, and the soft
-// stop then pulls it back over about 0.2 s. MuJoCo's soft limit (B = 105 /s) lets such an
-// impact in by about v / B, more than that. Measured: worst 0.13 rad (a foot), mean 0.002 rad.
+// The light feet hit their +-45 deg stops at up to about 30 rad/s; MuJoCo's soft limit
+// (B = 105 /s), and the ODE stops matched to it, let such an impact in by about v / B.
+// Measured: worst ODE 0.42 rad, MuJoCo 0.51 rad (a foot); mean ODE 0.0169, MuJoCo 0.0165 rad.
 TEST(Walker2d, JointsStayWithinTheirLimitsUnderRandomActions) {
-  if (kMujoco) GTEST_SKIP() << "the two engines' limit overshoot is compared in the fidelity suite";
   auto env = Make({{"terminate_when_unhealthy", "false"}, {"max_episode_steps", "300"}});
   Eigen::VectorXd obs, action;
   StepResult r;
@@ -175,8 +169,8 @@ TEST(Walker2d, JointsStayWithinTheirLimitsUnderRandomActions) {
   }
   std::printf("joint-limit violation under random actions: worst %.4f rad, mean %.5f rad\n", worst,
               sum / count);
-  EXPECT_LT(worst, 0.15);
-  EXPECT_LT(sum / count, 0.005);
+  EXPECT_LT(worst, 0.65);
+  EXPECT_LT(sum / count, 0.025);
 }
 
 TEST(Walker2d, TerminatesOutsideTheHealthyBand) {
