@@ -241,20 +241,11 @@ void A2c::Initialize(const AgentSetup& setup) {
   total_steps_ = std::max<std::int64_t>(0, setup.total_steps);
   update_ = 0;
   obs_rms_.Reset(obs_size_);
-  return_rms_.Reset(1);
-  discounted_return_ = Eigen::VectorXd::Zero(num_envs_);
-
-  const int n = n_steps_ * num_envs_;
-  Rollout& r = rollout_;
-  r.obs = Eigen::MatrixXf::Zero(obs_size_, n);
-  r.actions = Eigen::MatrixXf::Zero(space_.discrete ? 1 : outputs, n);
-  r.rewards = Eigen::VectorXf::Zero(n);
-  r.bootstrap_obs = Eigen::MatrixXf::Zero(obs_size_, n);
-  r.terminated.assign(n, 0);
-  r.truncated.assign(n, 0);
-  r.step = 0;
-  r.pending = false;
-  r.proposed = Eigen::MatrixXd::Zero(space_.discrete ? 1 : outputs, num_envs_);
+  reward_scaler_.enabled = norm_reward_;
+  reward_scaler_.gamma = gamma_;
+  reward_scaler_.clip = clip_reward_;
+  reward_scaler_.Reset(num_envs_);
+  rollout_.Reset(obs_size_, space_.discrete ? 1 : outputs, n_steps_, num_envs_);
   actor_packed_valid_ = false;
   initialized_ = true;
 }
@@ -277,18 +268,11 @@ void A2c::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
                         std::to_string(obs_size_));
   }
   const Eigen::Index cols = observations.cols();
-  if (!deterministic && cols != num_envs_) {
-    throw ContractError(std::string(kWho) +
-                        ": a training Act() needs one column per env instance (" +
-                        std::to_string(num_envs_) + "), got " + std::to_string(cols));
-  }
-  if (!deterministic && rollout_.step == n_steps_) {
-    throw ContractError(std::string(kWho) + ": Act() on a full rollout; call Update() first");
-  }
+  if (!deterministic) rollout_.CheckTrainingAct(kWho, cols);
   // Training: update the observation statistics with this step's observations, then normalize
   // them into the rollout slot of this step. Evaluation: frozen statistics, nothing stored.
   if (!deterministic && norm_obs_) obs_rms_.Update(observations);
-  const Eigen::Index first = Eigen::Index{rollout_.step} * num_envs_;
+  const Eigen::Index first = rollout_.first();
   x_.resize(obs_size_, cols);
   Normalize(observations, x_);
   if (!deterministic) rollout_.obs.middleCols(first, num_envs_) = x_;
@@ -307,82 +291,15 @@ void A2c::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
     common::ChooseAction(actor_trace_.output.col(j), log_std, space_, deterministic, rng_, stored,
                          actions.col(j));
   }
-  if (deterministic) return;
-  rollout_.proposed = actions;
-  rollout_.pending = true;
+  if (!deterministic) rollout_.Proposed(actions);
 }
 
 bool A2c::Observe(const TransitionBatch& batch) {
   RequireInitialized("Observe()");
-  const Eigen::Index e_count = num_envs_;
-  if (batch.next_observations.cols() != e_count || batch.rewards.size() != e_count ||
-      batch.terminated.size() != std::size_t(e_count) ||
-      batch.truncated.size() != std::size_t(e_count) ||
-      batch.next_observations.rows() != obs_size_) {
-    throw ContractError(std::string(kWho) + ": Observe() needs one column per env instance (" +
-                        std::to_string(num_envs_) + ") of the observation size");
-  }
-  if (!rollout_.pending) {
-    throw ContractError(std::string(kWho) + ": Observe() without a training Act() before it");
-  }
-  if (batch.actions != rollout_.proposed) {
-    throw ContractError(std::string(kWho) +
-                        ": Observe() got other actions than the last training Act() proposed");
-  }
-  const int t = rollout_.step;
-  const Eigen::Index first = Eigen::Index{t} * num_envs_;
-  // VecNormalize's reward scaling: G = gamma G + r per env instance, the running variance of G
-  // over all of them, r / sqrt(var + 1e-8) clipped; G restarts after each episode's last step.
-  if (norm_reward_) {
-    discounted_return_ = discounted_return_ * gamma_ + batch.rewards;
-    return_rms_.Update(discounted_return_.transpose());
-  }
-  const double scale = norm_reward_ ? 1.0 / std::sqrt(return_rms_.var[0] + 1e-8) : 1.0;
-  for (Eigen::Index e = 0; e < e_count; ++e) {
-    const Eigen::Index i = first + e;
-    const bool terminated = batch.terminated[e], truncated = batch.truncated[e];
-    rollout_.rewards[i] = static_cast<float>(
-        norm_reward_ ? std::clamp(batch.rewards[e] * scale, -clip_reward_, clip_reward_)
-                     : batch.rewards[e]);
-    rollout_.terminated[i] = terminated;
-    rollout_.truncated[i] = truncated;
-    if (terminated || truncated) discounted_return_[e] = 0.0;
-    // A truncated episode bootstraps from its final observation (SB3 adds gamma V(final) to the
-    // reward); at the rollout's last step every unfinished episode bootstraps from the
-    // observation it continues from. Normalized now, with this step's statistics.
-    if (!terminated && (truncated || t == n_steps_ - 1)) {
-      Normalize(batch.next_observations.col(e), rollout_.bootstrap_obs.col(i));
-    }
-  }
-  rollout_.pending = false;
-  ++rollout_.step;
-  return rollout_.step == n_steps_;
-}
-
-void A2c::RolloutValues() {
-  const Rollout& r = rollout_;
-  const int n = n_steps_ * num_envs_;
-  common::MlpForward(layout_.critic, params_.data(), r.obs, value_trace_);
-  values_ = value_trace_.output.row(0).transpose();
-  next_values_ = Eigen::VectorXf::Zero(n);
-  // V(s'_t) inside an episode is V(s_{t+1}); from outside the rollout for the truncated steps
-  // and the last step's unfinished ones.
-  std::vector<Eigen::Index> outside;
-  for (int i = 0; i < n; ++i) {
-    if (r.terminated[i]) continue;
-    if (!r.truncated[i] && i + num_envs_ < n) {
-      next_values_[i] = values_[i + num_envs_];
-    } else {
-      outside.push_back(i);
-    }
-  }
-  if (outside.empty()) return;
-  x_.resize(obs_size_, Eigen::Index(outside.size()));
-  for (std::size_t k = 0; k < outside.size(); ++k)
-    x_.col(Eigen::Index(k)) = r.bootstrap_obs.col(outside[k]);
-  common::MlpForward(layout_.critic, params_.data(), x_, value_trace_);
-  for (std::size_t k = 0; k < outside.size(); ++k)
-    next_values_[outside[k]] = value_trace_.output(0, Eigen::Index(k));
+  // The (scaled) rewards, the episode ends, and the observations to bootstrap from, normalized
+  // now with this step's statistics (rollout.h).
+  return rollout_.Observe(kWho, batch, reward_scaler_,
+                          [this](const auto& column, auto out) { Normalize(column, out); });
 }
 
 double A2c::LearningRate() const {
@@ -396,8 +313,9 @@ std::vector<Metric> A2c::Update() {
   RequireInitialized("Update()");
   if (rollout_.step < n_steps_) return {};
   const int n = n_steps_ * num_envs_;
-  Rollout& r = rollout_;
-  RolloutValues();
+  common::Rollout& r = rollout_;
+  // V(s_t) of the rollout and V(s'_t) (rollout.h).
+  r.Values(layout_.critic, params_.data(), value_trace_, x_, values_, next_values_);
   // Advantages and returns (gae.h): with gae_lambda 1 the n-step returns
   // R_t = r_t + gamma r_{t+1} + ... + gamma^k V(s_{t+k}), bootstrapped at the rollout's end.
   a2c::Batch& b = batch_;
@@ -421,11 +339,7 @@ std::vector<Metric> A2c::Update() {
   }
   actor_packed_valid_ = false;
   ++update_;
-  // Explained variance of the rollout's values: 1 - Var(R - V) / Var(R) (0 if Var(R) = 0).
-  const Eigen::ArrayXd ret = b.returns.cast<double>().array(), val = values_.cast<double>().array();
-  const double var_y = (ret - ret.mean()).square().mean();
-  const Eigen::ArrayXd diff = ret - val;
-  const double explained = var_y > 0 ? 1.0 - (diff - diff.mean()).square().mean() / var_y : 0.0;
+  const double explained = common::ExplainedVariance(b.returns, values_);
   r.step = 0;
   return {{"charts/learning_rate", lr},
           {"losses/value_loss", stats.value_loss},
@@ -454,28 +368,12 @@ void A2c::Save(const std::filesystem::path& dir) const {
   w.Put(adam_.step);
   w.PutMatrix(adam_.exp_avg);
   w.PutMatrix(adam_.exp_avg_sq);
-  for (const auto* rms : {&obs_rms_, &return_rms_}) {
-    w.PutMatrix(rms->mean);
-    w.PutMatrix(rms->var);
-    w.Put(rms->count);
-  }
-  w.PutMatrix(discounted_return_);
-  const Rng::State st = rng_.state();  // field by field: no padding bytes in the file
-  for (std::uint64_t word : st.s) w.Put(word);
-  w.Put(st.spare_normal);
-  w.Put(st.has_spare_normal);
+  common::PutStats(w, obs_rms_);
+  common::PutStats(w, reward_scaler_.rms);
+  w.PutMatrix(reward_scaler_.discounted);
+  common::PutRng(w, rng_);
   w.Put(update_);
-  // The rollout as it stands, including a pending step.
-  const Rollout& r = rollout_;
-  w.Put(r.step);
-  w.Put(r.pending);
-  w.PutMatrix(r.obs);
-  w.PutMatrix(r.actions);
-  w.PutMatrix(r.rewards);
-  w.PutMatrix(r.bootstrap_obs);
-  w.PutArray(r.terminated.data(), r.terminated.size());
-  w.PutArray(r.truncated.data(), r.truncated.size());
-  w.PutMatrix(r.proposed);
+  rollout_.Write(w);  // as it stands, including a pending step
   WriteFileAtomic(dir / kStateFile, common::FrameState(w.out, kStateFormat));
 }
 
@@ -502,24 +400,6 @@ void A2c::CheckShape(common::Reader& rd) const {
   }
 }
 
-A2c::Rollout A2c::ReadRollout(common::Reader& rd) const {
-  Rollout r;
-  r.step = rd.Get<int>();
-  r.pending = rd.Get<bool>();
-  if (r.step < 0 || r.step > n_steps_) rd.Fail("its rollout step is out of range");
-  const Eigen::Index n = Eigen::Index{n_steps_} * num_envs_;
-  rd.GetMatrix(r.obs, obs_size_, n);
-  rd.GetMatrix(r.actions, rollout_.actions.rows(), n);
-  rd.GetMatrix(r.rewards, n, 1);
-  rd.GetMatrix(r.bootstrap_obs, obs_size_, n);
-  r.terminated.resize(n);
-  r.truncated.resize(n);
-  rd.GetArray(r.terminated.data(), r.terminated.size());
-  rd.GetArray(r.truncated.data(), r.truncated.size());
-  rd.GetMatrix(r.proposed, rollout_.proposed.rows(), num_envs_);
-  return r;
-}
-
 void A2c::Load(const std::filesystem::path& dir) {
   RequireInitialized("Load()");
   const std::string path = (dir / kStateFile).string();
@@ -540,29 +420,20 @@ void A2c::Load(const std::filesystem::path& dir) {
   adam.step = rd.Get<std::int64_t>();
   rd.GetMatrix(adam.exp_avg, size, 1);
   rd.GetMatrix(adam.exp_avg_sq, size, 1);
-  common::RunningMeanStd obs_rms, return_rms;
-  for (auto* rms : {&obs_rms, &return_rms}) {
-    const Eigen::Index k = rms == &obs_rms ? obs_size_ : 1;
-    rd.GetMatrix(rms->mean, k, 1);
-    rd.GetMatrix(rms->var, k, 1);
-    rms->count = rd.Get<double>();
-  }
-  Eigen::VectorXd discounted;
-  rd.GetMatrix(discounted, num_envs_, 1);
-  Rng::State rng_state{};
-  for (std::uint64_t& word : rng_state.s) word = rd.Get<std::uint64_t>();
-  rng_state.spare_normal = rd.Get<double>();
-  rng_state.has_spare_normal = rd.Get<bool>();
+  common::RunningMeanStd obs_rms = common::GetStats(rd, obs_size_);
+  common::RewardScaler scaler = reward_scaler_;
+  scaler.rms = common::GetStats(rd, 1);
+  rd.GetMatrix(scaler.discounted, num_envs_, 1);
+  const Rng::State rng_state = common::GetRng(rd);
   const auto update = rd.Get<std::int64_t>();
-  Rollout r = ReadRollout(rd);
+  common::Rollout r = rollout_.Read(rd);
   rd.Finish();
 
   params_ = std::move(params);
   rms_prop_state_ = std::move(rms_prop);
   adam_ = std::move(adam);
   obs_rms_ = std::move(obs_rms);
-  return_rms_ = std::move(return_rms);
-  discounted_return_ = std::move(discounted);
+  reward_scaler_ = std::move(scaler);
   rng_.set_state(rng_state);
   update_ = update;
   rollout_ = std::move(r);

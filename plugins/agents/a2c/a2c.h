@@ -11,6 +11,7 @@
 #include "net.h"
 #include "policy.h"
 #include "rmsprop.h"
+#include "rollout.h"
 #include "running_stats.h"
 #include "spotter/agent.h"
 #include "spotter/params.h"
@@ -85,30 +86,14 @@ class A2c final : public Agent {
   void Load(const std::filesystem::path& dir) override;
 
  private:
-  /// The rollout buffer; entry (t, e) sits at column or index t * num_envs + e.
-  struct Rollout {
-    Eigen::MatrixXf obs;            ///< Normalized observations acted on, (features x N).
-    Eigen::MatrixXf actions;        ///< Action indices (1 x N) or *unclipped* Gaussian samples.
-    Eigen::VectorXf rewards;        ///< Training rewards, scaled when norm_reward.
-    Eigen::MatrixXf bootstrap_obs;  ///< Normalized s' where V(s') comes from outside the rollout.
-    std::vector<std::uint8_t> terminated, truncated;
-    int step = 0;              ///< Steps stored, 0..n_steps.
-    bool pending = false;      ///< A training Act() filled slot `step`, awaiting Observe().
-    Eigen::MatrixXd proposed;  ///< What that Act() returned, to check Observe() against.
-  };
-
   void RequireInitialized(const char* call) const;
   /// Observation normalization (frozen statistics) into float columns.
   void Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
                  Eigen::Ref<Eigen::MatrixXf> out) const;
-  /// V(s_t) of the rollout (the critic's trace kept in work_.critic) and V(s'_t), into
-  /// values_ and next_values_.
-  void RolloutValues();
   /// The learning rate of the update about to be made.
   double LearningRate() const;
-  /// Load() parts: the shape the state was saved with must be this agent's; the rollout.
+  /// Load()'s part: the shape the state was saved with must be this agent's.
   void CheckShape(common::Reader& rd) const;
-  Rollout ReadRollout(common::Reader& rd) const;
 
   // Parameters.
   const int num_envs_;
@@ -143,10 +128,9 @@ class A2c final : public Agent {
   common::Adam adam_;
   Rng rng_;
   common::RunningMeanStd obs_rms_;
-  common::RunningMeanStd return_rms_;
-  Eigen::VectorXd discounted_return_;  ///< Per env instance, for reward scaling.
-  std::int64_t update_ = 0;            ///< Updates done.
-  Rollout rollout_;
+  common::RewardScaler reward_scaler_;
+  std::int64_t update_ = 0;  ///< Updates done.
+  common::Rollout rollout_;
 
   // Work space.
   a2c::Work work_;
