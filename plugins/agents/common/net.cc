@@ -233,6 +233,39 @@ void MlpBackward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eig
   }
 }
 
+void MlpJvp(const Mlp& mlp, const float* params, const float* tangent,
+            const Eigen::Ref<const Eigen::MatrixXf>& x, const MlpTrace& trace,
+            Eigen::MatrixXf& d_output, std::vector<Eigen::MatrixXf>& scratch) {
+  if (scratch.size() < 2) scratch.resize(2);
+  const std::size_t count = mlp.layers.size();
+  const Eigen::MatrixXf* dh = nullptr;  // d (the layer's input), (in x B); the input x is fixed
+  for (std::size_t i = 0; i < count; ++i) {
+    const Linear& l = mlp.layers[i];
+    const Eigen::Map<const RowMatrixXf> w(params + l.weight, l.out, l.in);
+    const Eigen::Map<const RowMatrixXf> dw(tangent + l.weight, l.out, l.in);
+    const Eigen::Map<const Eigen::VectorXf> db(tangent + l.bias, l.out);
+    Eigen::MatrixXf& dz = i + 1 == count ? d_output : scratch[i % 2];
+    // z = W h + b:  dz = dW h + W dh + db.
+    if (i == 0) {
+      dz.noalias() = dw * x;
+    } else {
+      dz.noalias() = dw * trace.hidden[i - 1];
+      dz.noalias() += w * *dh;
+    }
+    dz.colwise() += db;
+    if (i + 1 < count) {
+      // Through the activation: tanh' = 1 - h^2, relu' = [h > 0].
+      const auto h = trace.hidden[i].array();
+      if (mlp.activation == Activation::kTanh) {
+        dz.array() *= 1.0f - h.square();
+      } else {
+        dz = (h > 0.0f).select(dz.array(), 0.0f).matrix();
+      }
+    }
+    dh = &dz;
+  }
+}
+
 bool ParseHiddenSizes(const std::string& text, int max_width, std::vector<int>& sizes) {
   sizes.clear();
   std::stringstream in(text);

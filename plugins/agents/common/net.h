@@ -88,6 +88,14 @@ void MlpBackward(const Mlp& mlp, const float* params, const Eigen::Ref<const Eig
                  const MlpTrace& trace, Eigen::MatrixXf& d_output, float* grads,
                  std::vector<Eigen::MatrixXf>& scratch);
 
+/// Forward-mode derivative (a Jacobian-vector product): how the output of `mlp` on the columns
+/// of `x` moves when the parameters move along `tangent` (a buffer of the same layout as
+/// `params`, read at the layers' offsets), written into `d_output` (outputs x B). `trace` is
+/// MlpForward() of the same parameters on `x`. `scratch` is reused between calls.
+void MlpJvp(const Mlp& mlp, const float* params, const float* tangent,
+            const Eigen::Ref<const Eigen::MatrixXf>& x, const MlpTrace& trace,
+            Eigen::MatrixXf& d_output, std::vector<Eigen::MatrixXf>& scratch);
+
 /// Parses "64,64" into {64, 64}. Returns false unless the text is one or more positive widths
 /// of at most `max_width` separated by commas (spaces around them allowed).
 bool ParseHiddenSizes(const std::string& text, int max_width, std::vector<int>& sizes);
