@@ -1,8 +1,10 @@
-# Shared by the actor-critic agent plugins (ppo, a2c); a static library, not a plugin: the flat
-# actor-critic network and its hand-written forward and backward passes (net.h, with the
-# products of gemm.h and the element-wise kernels of kernels.h), acting with its outputs
-# (policy.h), Adam and gradient clipping (adam.h), RMSprop (rmsprop.h), GAE (gae.h), running
-# statistics (running_stats.h) and the checkpoint file (state_file.h). Torch-free; its tests are in ppo_test.cc (against libtorch) and a2c_test.cc.
+# Shared by the actor-critic agent plugins (ppo, a2c, trpo); a static library, not a plugin: the
+# flat actor-critic network and its hand-written forward, backward and forward-mode passes
+# (net.h, with the products of gemm.h and the element-wise kernels of kernels.h), acting with its
+# outputs (policy.h), Adam and gradient clipping (adam.h), RMSprop (rmsprop.h), GAE (gae.h),
+# running statistics (running_stats.h), the on-policy rollout buffer (rollout.h) and the
+# checkpoint file (state_file.h). Torch-free; its tests are in ppo_test.cc (against libtorch),
+# a2c_test.cc and trpo_test.cc.
 # Eigen's products go to the BLAS (OpenBLAS picks its kernels for the CPU at run time).
 find_package(BLAS REQUIRED)
 add_library(spotter-agent-common STATIC kernels.cc gemm.cc gemm_avx512.cc gemm_avx2.cc
