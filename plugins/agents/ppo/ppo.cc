@@ -178,22 +178,16 @@ void Ppo::Initialize(const AgentSetup& setup) {
   num_updates_ = setup.total_steps > 0 ? std::max<std::int64_t>(1, setup.total_steps / batch) : 0;
   update_ = 0;
   obs_rms_.Reset(obs_size_);
-  return_rms_.Reset(1);
-  discounted_return_ = Eigen::VectorXd::Zero(num_envs_);
+  reward_scaler_.enabled = norm_reward_;
+  reward_scaler_.gamma = gamma_;
+  reward_scaler_.clip = kClip;
+  reward_scaler_.Reset(num_envs_);
 
   const int n = num_steps_ * num_envs_;
-  rollout_.obs = Eigen::MatrixXf::Zero(obs_size_, n);
-  rollout_.actions = Eigen::MatrixXf::Zero(discrete_ ? 1 : outputs, n);
-  for (Eigen::VectorXf* v :
-       {&rollout_.logprobs, &rollout_.values, &rollout_.rewards, &rollout_.next_values})
+  rollout_.Reset(obs_size_, discrete_ ? 1 : outputs, num_steps_, num_envs_);
+  for (Eigen::VectorXf* v : {&rollout_.logprobs, &rollout_.values, &rollout_.next_values})
     *v = Eigen::VectorXf::Zero(n);
-  rollout_.bootstrap_obs = Eigen::MatrixXf::Zero(obs_size_, n);
   actor_packed_valid_ = false;
-  rollout_.terminated.assign(n, 0);
-  rollout_.truncated.assign(n, 0);
-  rollout_.step = 0;
-  rollout_.pending = false;
-  rollout_.proposed = Eigen::MatrixXd::Zero(discrete_ ? 1 : outputs, num_envs_);
   initialized_ = true;
 }
 
@@ -258,19 +252,12 @@ void Ppo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
     for (Eigen::Index j = 0; j < cols; ++j) ChooseAction(j, true, stored_, actions.col(j));
     return;
   }
-  if (cols != num_envs_) {
-    throw ContractError(std::string(kWho) +
-                        ": a training Act() needs one column per env instance (" +
-                        std::to_string(num_envs_) + "), got " + std::to_string(cols));
-  }
-  if (rollout_.step == num_steps_) {
-    throw ContractError(std::string(kWho) + ": Act() on a full rollout; call Update() first");
-  }
+  rollout_.CheckTrainingAct(kWho, cols);
   // Update the observation statistics with this step's observations, then normalize them into
   // the rollout slot of this step (Gymnasium NormalizeObservation order). With norm_obs_stats
   // first_rollout only the first rollout's steps update them (update_ counts the Update()s done).
   if (norm_obs_ && (!norm_obs_frozen_ || update_ == 0)) obs_rms_.Update(observations);
-  const Eigen::Index first = Eigen::Index{rollout_.step} * num_envs_;
+  const Eigen::Index first = rollout_.first();
   auto x = rollout_.obs.middleCols(first, num_envs_);
   Normalize(observations, x);
   Forward(x, true, false);  // V(s_t) waits for Update(), for the whole rollout at once
@@ -279,62 +266,27 @@ void Ppo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
     rollout_.logprobs[i] =
         static_cast<float>(ChooseAction(j, false, rollout_.actions.col(i), actions.col(j)));
   }
-  rollout_.proposed = actions;
-  rollout_.pending = true;
+  rollout_.Proposed(actions);
 }
 
 bool Ppo::Observe(const TransitionBatch& batch) {
   RequireInitialized("Observe()");
-  const Eigen::Index e_count = num_envs_;
-  if (batch.next_observations.cols() != e_count || batch.rewards.size() != e_count ||
-      batch.terminated.size() != std::size_t(e_count) ||
-      batch.truncated.size() != std::size_t(e_count) ||
-      batch.next_observations.rows() != obs_size_) {
-    throw ContractError(std::string(kWho) + ": Observe() needs one column per env instance (" +
-                        std::to_string(num_envs_) + ") of the observation size");
-  }
-  if (!rollout_.pending) {
-    throw ContractError(std::string(kWho) + ": Observe() without a training Act() before it");
-  }
-  if (batch.actions != rollout_.proposed) {
-    throw ContractError(std::string(kWho) +
-                        ": Observe() got other actions than the last training Act() proposed");
-  }
-  const int t = rollout_.step;
-  const Eigen::Index first = Eigen::Index{t} * num_envs_;
-
-  // Reward scaling (Gymnasium NormalizeReward): G = gamma G + r per env instance, the running
-  // variance of G over all of them, r / sqrt(var + 1e-8) clipped to [-10, 10]. G restarts after
-  // the last step of each episode.
-  if (norm_reward_) {
-    discounted_return_ = discounted_return_ * gamma_ + batch.rewards;
-    return_rms_.Update(discounted_return_.transpose());
-  }
-  const double scale = norm_reward_ ? 1.0 / std::sqrt(return_rms_.var[0] + 1e-8) : 1.0;
-  for (Eigen::Index e = 0; e < e_count; ++e) {
-    const Eigen::Index i = first + e;
-    const bool terminated = batch.terminated[e], truncated = batch.truncated[e];
-    rollout_.rewards[i] = static_cast<float>(
-        norm_reward_ ? std::clamp(batch.rewards[e] * scale, -kClip, kClip) : batch.rewards[e]);
-    rollout_.terminated[i] = terminated;
-    rollout_.truncated[i] = truncated;
-    rollout_.next_values[i] = 0.0f;
-    if (terminated || truncated) discounted_return_[e] = 0.0;
-    // A truncated episode bootstraps from its final observation; at the last step of the
-    // rollout every unfinished episode bootstraps from the observation it continues from. It is
-    // normalized now, with the statistics of this step; Update() computes its value.
-    if (!terminated && (truncated || t == num_steps_ - 1)) {
-      Normalize(batch.next_observations.col(e), rollout_.bootstrap_obs.col(i));
-    }
-  }
-  rollout_.pending = false;
-  ++rollout_.step;
-  return rollout_.step == num_steps_;
+  // The rewards, scaled as Gymnasium NormalizeReward (the running std of the discounted return
+  // G = gamma G + r, restarted after each episode) and clipped to [-10, 10], the episode ends,
+  // and the observations to bootstrap from (a truncation's final observation; at the rollout's
+  // last step, every unfinished episode's next one), normalized now with this step's
+  // statistics; Update() computes their values (rollout.h).
+  const Eigen::Index first = rollout_.first();
+  const bool full =
+      rollout_.Observe(kWho, batch, reward_scaler_,
+                       [this](const auto& column, auto out) { Normalize(column, out); });
+  rollout_.next_values.segment(first, num_envs_).setZero();
+  return full;
 }
 
 std::vector<Metric> Ppo::Update() {
   RequireInitialized("Update()");
-  if (rollout_.step < num_steps_) return {};
+  if (!rollout_.full()) return {};
   const int n = num_steps_ * num_envs_;
   Rollout& r = rollout_;
 
@@ -429,11 +381,7 @@ std::vector<Metric> Ppo::Update() {
 
   actor_packed_valid_ = false;  // the weights changed
 
-  // Explained variance of the rollout's values: 1 - Var(R - V) / Var(R) (0 if Var(R) = 0).
-  const Eigen::ArrayXd ret = returns.cast<double>().array(), val = r.values.cast<double>().array();
-  const double var_y = (ret - ret.mean()).square().mean();
-  const Eigen::ArrayXd diff = ret - val;
-  const double explained = var_y > 0 ? 1.0 - (diff - diff.mean()).square().mean() / var_y : 0.0;
+  const double explained = common::ExplainedVariance(returns, r.values);
 
   r.step = 0;
   return {{"charts/learning_rate", lr},
@@ -463,16 +411,10 @@ void Ppo::Save(const std::filesystem::path& dir) const {
   w.Put(adam_.step);
   w.PutMatrix(adam_.exp_avg);
   w.PutMatrix(adam_.exp_avg_sq);
-  for (const auto* rms : {&obs_rms_, &return_rms_}) {
-    w.PutMatrix(rms->mean);
-    w.PutMatrix(rms->var);
-    w.Put(rms->count);
-  }
-  w.PutMatrix(discounted_return_);
-  const Rng::State st = rng_.state();  // field by field: no padding bytes in the file
-  for (std::uint64_t word : st.s) w.Put(word);
-  w.Put(st.spare_normal);
-  w.Put(st.has_spare_normal);
+  common::PutStats(w, obs_rms_);
+  common::PutStats(w, reward_scaler_.rms);
+  w.PutMatrix(reward_scaler_.discounted);
+  common::PutRng(w, rng_);
   w.Put(update_);
   // The rollout as it stands, including a pending step.
   const Rollout& r = rollout_;
@@ -525,21 +467,14 @@ void Ppo::Load(const std::filesystem::path& dir) {
   adam.step = rd.Get<std::int64_t>();
   rd.GetMatrix(adam.exp_avg, size, 1);
   rd.GetMatrix(adam.exp_avg_sq, size, 1);
-  common::RunningMeanStd obs_rms, return_rms;
-  for (auto* rms : {&obs_rms, &return_rms}) {
-    const Eigen::Index k = rms == &obs_rms ? obs_size_ : 1;
-    rd.GetMatrix(rms->mean, k, 1);
-    rd.GetMatrix(rms->var, k, 1);
-    rms->count = rd.Get<double>();
-  }
-  Eigen::VectorXd discounted;
-  rd.GetMatrix(discounted, num_envs_, 1);
-  Rng::State rng_state{};
-  for (std::uint64_t& word : rng_state.s) word = rd.Get<std::uint64_t>();
-  rng_state.spare_normal = rd.Get<double>();
-  rng_state.has_spare_normal = rd.Get<bool>();
+  common::RunningMeanStd obs_rms = common::GetStats(rd, obs_size_);
+  common::RewardScaler scaler = reward_scaler_;
+  scaler.rms = common::GetStats(rd, 1);
+  rd.GetMatrix(scaler.discounted, num_envs_, 1);
+  const Rng::State rng_state = common::GetRng(rd);
   const auto update = rd.Get<std::int64_t>();
-  Rollout r;
+  // The rollout, in PPO's order (its own vectors between the actions and the rewards).
+  Rollout r = rollout_;
   r.step = rd.Get<int>();
   r.pending = rd.Get<bool>();
   if (r.step < 0 || r.step > num_steps_) rd.Fail("its rollout step is out of range");
@@ -558,8 +493,7 @@ void Ppo::Load(const std::filesystem::path& dir) {
   std::copy(params.begin(), params.end(), net_->params());
   adam_ = std::move(adam);
   obs_rms_ = std::move(obs_rms);
-  return_rms_ = std::move(return_rms);
-  discounted_return_ = std::move(discounted);
+  reward_scaler_ = std::move(scaler);
   rng_.set_state(rng_state);
   update_ = update;
   rollout_ = std::move(r);

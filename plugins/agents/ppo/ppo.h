@@ -12,6 +12,7 @@
 #include "loss.h"
 #include "net.h"
 #include "policy.h"
+#include "rollout.h"
 #include "running_stats.h"
 #include "spotter/agent.h"
 #include "spotter/params.h"
@@ -47,23 +48,13 @@ class Ppo final : public Agent {
   void Load(const std::filesystem::path& dir) override;
 
  private:
-  /// The rollout buffer. Entry (t, e) of step t and env instance e sits at column or index
-  /// t * num_envs + e.
-  struct Rollout {
-    Eigen::MatrixXf obs;          ///< Normalized observations acted on, (features x N).
-    Eigen::MatrixXf actions;      ///< Action indices (1 x N) or *unclipped* Gaussian samples.
+  /// The rollout buffer (common::Rollout: observations, actions, rewards, episode ends,
+  /// bootstrap observations; entry (t, e) at column or index t * num_envs + e), with what PPO
+  /// keeps beside it.
+  struct Rollout : common::Rollout {
     Eigen::VectorXf logprobs;     ///< log pi(a|s) of the stored actions.
     Eigen::VectorXf values;       ///< V(s_t), computed for the whole rollout by Update().
-    Eigen::VectorXf rewards;      ///< Training rewards, scaled when norm_reward.
     Eigen::VectorXf next_values;  ///< V(s'_t) (see Update()).
-    /// The normalized observation to bootstrap from, for the steps that need V(s'_t) from
-    /// outside the rollout (a truncation, or the rollout's last step); its V is computed by
-    /// Update(), with the same weights the rollout acted with.
-    Eigen::MatrixXf bootstrap_obs;
-    std::vector<std::uint8_t> terminated, truncated;
-    int step = 0;              ///< Steps stored, 0..num_steps.
-    bool pending = false;      ///< A training Act() filled slot `step`, awaiting Observe().
-    Eigen::MatrixXd proposed;  ///< What that Act() returned, to check Observe() against.
   };
 
   void RequireInitialized(const char* call) const;
@@ -115,9 +106,8 @@ class Ppo final : public Agent {
   common::Adam adam_;
   Rng rng_;
   common::RunningMeanStd obs_rms_;
-  common::RunningMeanStd return_rms_;
-  Eigen::VectorXd discounted_return_;  ///< Per env instance, for reward scaling.
-  std::int64_t update_ = 0;            ///< Updates done.
+  common::RewardScaler reward_scaler_;  ///< Gymnasium NormalizeReward, clipped to +-10.
+  std::int64_t update_ = 0;             ///< Updates done.
   Rollout rollout_;
 
   // Work space.
