@@ -510,6 +510,40 @@ TEST(TrpoCli, CartPoleUpdatesKeepTheirKlInsideTheTrustRegion) {
   EXPECT_GT(kept, 0);
 }
 
+TEST(TrpoCli, SameSeedSameRunAndAStoppedRunResumesToTheSameNumbers) {
+  // Through the trainer's checkpoint path: a run stopped mid-rollout (step 2500 of rollouts of
+  // 2 x 512) and resumed writes the same CSVs as a run that never stopped, and as a second
+  // uninterrupted run with the same seed; another seed differs.
+  const std::string args =
+      "train --env cartpole --agent trpo --set agent.n_steps=512 --set agent.num_envs=2 "
+      "--set agent.norm_obs=true --steps 6144 --eval-every 2048 --eval-episodes 2 --seed 5 ";
+  const fs::path whole = testing::Scratch() / "trpo-whole",
+                 again = testing::Scratch() / "trpo-again",
+                 parts = testing::Scratch() / "trpo-parts",
+                 other = testing::Scratch() / "trpo-other";
+  for (const auto& dir : {whole, again, parts, other}) fs::remove_all(dir);
+  ASSERT_EQ(testing::Spotter(args + "--out '" + whole.string() + "'").code, 0);
+  ASSERT_EQ(testing::Spotter(args + "--out '" + again.string() + "'").code, 0);
+  ASSERT_EQ(testing::Spotter(args + "--out '" + parts.string() + "' --stop-at-step 2500").code, 3);
+  const auto resumed = testing::Spotter("train --resume '" + parts.string() + "'");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const auto o = testing::Spotter(
+      "train --env cartpole --agent trpo --set agent.n_steps=512 --set agent.num_envs=2 "
+      "--set agent.norm_obs=true --steps 6144 --eval-every 2048 --eval-episodes 2 --seed 6 "
+      "--out '" +
+      other.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.err;
+  for (const char* csv : {"episodes.csv", "eval.csv", "updates.csv"}) {
+    const std::string expected = testing::Slurp(whole / csv);
+    EXPECT_GT(expected.size(), 60u) << csv;
+    EXPECT_EQ(testing::Slurp(again / csv), expected) << csv;
+    EXPECT_EQ(testing::Slurp(parts / csv), expected) << csv;
+    if (std::string(csv) != "eval.csv") {
+      EXPECT_NE(testing::Slurp(other / csv), expected) << csv;
+    }
+  }
+}
+
 TEST(TrpoCli, BadHyperparametersAreOneLineAndExitTwo) {
   const fs::path out = testing::Scratch() / "trpo-bad";
   const std::vector<std::pair<std::string, std::string>> cases = {
