@@ -1,4 +1,4 @@
-// The on-policy rollout buffer of the actor-critic agents (a2c, trpo): what a training Act()
+// The on-policy rollout buffer of the actor-critic agents (a2c, ppo, trpo): what a training Act()
 // stores, what Observe() checks and stores (the scaled reward, the episode ends, the observation
 // to bootstrap from), V(s_t) and V(s'_t) for GAE, and the buffer's part of the state file.
 // Torch-free.
