@@ -36,3 +36,8 @@ if(SPOTTER_BUILD_TESTS)
   set_tests_properties(bench.ode_step_bench.bad-steps PROPERTIES PASS_REGULAR_EXPRESSION
                        "--steps must be a positive integer, got '0'\nrc=2")
 endif()
+
+# fidelity_trace: a trained policy's states stepped on two envs of one task (ODE and MuJoCo):
+# which coordinates differ, and where.
+add_executable(fidelity_trace fidelity_trace.cc)
+target_link_libraries(fidelity_trace PRIVATE spotter_core spotter_warnings)

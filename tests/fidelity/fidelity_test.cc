@@ -196,6 +196,37 @@ double EpisodeLength(const Robot& r, const std::string& name, bool random) {
   return steps / 20.0;
 }
 
+/// One step from 500 random states in the air (joint angles inside their ranges, joint speeds up
+/// to 3 rad/s) with random actions: the two engines' velocity changes differ by this share of
+/// MuJoCo's (summed over the DOFs).
+double FlightStepError(const Robot& r) {
+  auto ode = Make(r.ode, {{"healthy_z_high", "1000"}});
+  auto mujoco = Make(r.mujoco, {{"healthy_z_high", "1000"}});
+  Eigen::VectorXd obs, action(r.actuators);
+  StepResult res;
+  ode->Reset(0, obs);
+  mujoco->Reset(0, obs);
+  spotter::Rng rng(3);
+  const int n = r.actuators + 3;
+  Eigen::VectorXd diff = Eigen::VectorXd::Zero(n), change = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < 500; ++k) {
+    State s = Airborne(r, 5);
+    for (int j = 0; j < r.actuators; ++j) {
+      const auto& l = r.model.links[1 + j];
+      s.pos[3 + j] = l.lower + (l.upper - l.lower) * rng.Uniform(0.1, 0.9);
+      s.vel[3 + j] = rng.Uniform(-3, 3);
+      action[j] = rng.Uniform(-1, 1);
+    }
+    Set(*ode, s);
+    Set(*mujoco, s);
+    ode->Step(action, res);
+    mujoco->Step(action, res);
+    diff += (Get(*ode).vel - Get(*mujoco).vel).cwiseAbs();
+    change += (Get(*mujoco).vel - s.vel).cwiseAbs();
+  }
+  return diff.sum() / change.sum();
+}
+
 void Report(const char* what, double ode, double mujoco) {
   std::printf("%-28s ODE %10.5f   MuJoCo %10.5f   ratio %.3f\n", what, ode, mujoco,
               mujoco != 0 ? ode / mujoco : 0.0);
@@ -216,6 +247,61 @@ TEST_P(Fidelity, LimitOvershootInFlight) {
   const Robot r = robot();
   ExpectClose((r.ode + " overshoot (rad)").c_str(), FlightOvershoot(r, r.ode),
               FlightOvershoot(r, r.mujoco), 0.35);
+}
+
+/// One step from 300 perturbed standing states (MuJoCo's pose after landing from qpos0, joint
+/// speeds up to 1 rad/s) with random actions, shared as FlightStepError.
+double StanceStepError(const Robot& r) {
+  auto ode = Make(r.ode, {{"healthy_z_high", "1000"}});
+  auto mujoco = Make(r.mujoco, {{"healthy_z_high", "1000"}});
+  Eigen::VectorXd obs, action(r.actuators);
+  StepResult res;
+  ode->Reset(0, obs);
+  mujoco->Reset(0, obs);
+  for (int t = 0; t < 40; ++t) mujoco->Step(Eigen::VectorXd::Zero(r.actuators), res);
+  const State standing = Get(*mujoco);
+  spotter::Rng rng(3);
+  const int n = r.actuators + 3;
+  Eigen::VectorXd diff = Eigen::VectorXd::Zero(n), change = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < 300; ++k) {
+    State s = standing;
+    for (int j = 0; j < r.actuators; ++j) {
+      s.vel[3 + j] = rng.Uniform(-1, 1);
+      action[j] = rng.Uniform(-1, 1);
+    }
+    Set(*ode, s);
+    Set(*mujoco, s);
+    ode->Step(action, res);
+    mujoco->Step(action, res);
+    diff += (Get(*ode).vel - Get(*mujoco).vel).cwiseAbs();
+    change += (Get(*mujoco).vel - s.vel).cwiseAbs();
+  }
+  return diff.sum() / change.sum();
+}
+
+// In flight only the bodies, joints, stops, self-contacts and the integrator act. Measured:
+// Hopper 7.6% (about 12% with friction on its frictionless self-contacts; 44% on version 1, whose
+// stops were hard too), Walker2d 1.0%; with more ODE substeps Walker2d's shrinks toward 0
+// (integration error) and Hopper's stays near 3% (its self-contacts).
+TEST_P(Fidelity, OneStepInFlight) {
+  const Robot r = robot();
+  const double worst = FlightStepError(r);
+  std::printf("%-28s one-step velocity changes differ by %.1f%%\n", (r.ode + " in flight").c_str(),
+              100 * worst);
+  EXPECT_LT(worst, 0.09);
+}
+
+// On the floor the contacts act too, and there the engines still differ most: Hopper 14.5%,
+// Walker2d 26.4% (version 1: 36.5% and 30.0%). MuJoCo scales each contact's softness by the
+// touching body's inverse weight and damps it with its B; the port's contact is one spring for
+// every body, matched to the whole robot's resting depth and rebound. Closing this gap is what
+// policy transfer needs (docs/envs.md section 11); the bound guards what was reached.
+TEST_P(Fidelity, OneStepInStance) {
+  const Robot r = robot();
+  const double error = StanceStepError(r);
+  std::printf("%-28s one-step velocity changes differ by %.1f%%\n", (r.ode + " in stance").c_str(),
+              100 * error);
+  EXPECT_LT(error, 0.3);
 }
 
 TEST_P(Fidelity, RestingPenetration) {

@@ -88,7 +88,7 @@ struct RunRecord {
   Provenance provenance;
 
   /// The configuration to run again (resume, eval).
-  RunConfig ToRunConfig() const;
+  SPOTTER_API RunConfig ToRunConfig() const;
   /// Everything that decides the numbers, flat and as text, without the seed, the thread count,
   /// files and provenance: "env" -> "cartpole", "env:version" -> "1.0.0", "env.gravity" ->
   /// "9.8", "boundary" -> "none" or a name, "interventions" -> "push,nudge",

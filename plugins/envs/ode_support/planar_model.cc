@@ -140,8 +140,9 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
         if (!links[i].collides || !links[j].collides) continue;
         if (links[j].parent == static_cast<int>(i) || links[i].parent == static_cast<int>(j))
           continue;
-        pairs_.push_back(
-            {links_[i].geom, links_[j].geom, std::max(links[i].friction, links[j].friction)});
+        // Two links touch with the links' condim: 1 is frictionless (the hopper's).
+        const double mu = c.link_condim == 1 ? 0.0 : std::max(links[i].friction, links[j].friction);
+        pairs_.push_back({links_[i].geom, links_[j].geom, mu});
       }
     }
   }
@@ -249,6 +250,10 @@ void PlanarModel::Step(const double* force) {
     for (int k = 0; k < count; ++k) {
       dContact contact{};
       contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      if (spec_.contacts.ode_friction_damping > 0) {
+        contact.surface.mode |= dContactSlip1 | dContactSlip2;
+        contact.surface.slip1 = contact.surface.slip2 = 1 / spec_.contacts.ode_friction_damping;
+      }
       contact.surface.mu = pair.mu;
       contact.surface.soft_erp = contact_erp_;
       contact.surface.soft_cfm = contact_cfm_;

@@ -85,6 +85,9 @@ struct ContactSpec {
   /// the robot rests as deep and rebounds as high as on MuJoCo (the fidelity suite); MuJoCo
   /// ignores them.
   double ode_stiffness = 1e5, ode_damping = 800;
+  /// The ODE port's friction softness: a contact point slides at F / this (m/s per N of
+  /// friction) below the friction limit (ODE's force-dependent slip); 0: friction holds hard.
+  double ode_friction_damping = 0;
 };
 
 /// MuJoCo's global options the Gymnasium models set (the rest are MuJoCo's defaults: Newton

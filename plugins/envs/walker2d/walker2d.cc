@@ -15,6 +15,7 @@ planar::LocomotionSpec Spec(const ParamValues& v) {
   s.substeps = static_cast<int>(v.GetInt("substeps"));
   s.model.contacts.ode_stiffness = v.GetDouble("contact_stiffness");
   s.model.contacts.ode_damping = v.GetDouble("contact_damping");
+  s.model.contacts.ode_friction_damping = v.GetDouble("contact_friction_damping");
   return s;
 }
 
@@ -31,6 +32,11 @@ ParamSchema Walker2d::Schema() {
       .Range(1, 1e9)
       .Double("contact_damping", planar::Walker2dModel().contacts.ode_damping, "N s/m",
               "damping of each ODE contact point's normal spring (MuJoCo-matched)")
+      .Range(0, 1e9)
+      .Double("contact_friction_damping", planar::Walker2dModel().contacts.ode_friction_damping,
+              "N s/m",
+              "friction softness: below the friction limit a contact slides at force / this "
+              "(0: friction holds)")
       .Range(0, 1e9);
 }
 
