@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "spotter/error.h"
 #include "spotter/format.h"
@@ -134,6 +135,22 @@ void CheckUnchanged(const Registry& registry, PluginKind kind, const PluginRecor
                       "--allow-changed-plugins to go on anyway");
   }
   warnings.push_back(what + "; going on as --allow-changed-plugins asks");
+}
+
+/// A run keeps the thread count config.json recorded (neither --resume nor eval may change it):
+/// one past this machine's cores is refused as a new run's is, naming the folder, and the way on
+/// is the variable that allows it. `doing`: "resume it", "evaluate it".
+void CheckRecordedThreads(int threads, const fs::path& out, const std::string& doing) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  try {
+    CheckThreads(threads, cores);
+  } catch (const ParamError& e) {
+    if (threads > kMaxThreads) throw ParamError("run folder '" + out.string() + "': " + e.what());
+    throw ParamError("run folder '" + out.string() + "' was recorded with threads = " +
+                     std::to_string(threads) + ", more than this machine's " +
+                     std::to_string(cores) + " cores; a run keeps its thread count: set " +
+                     kAllowThreadsVariable + "=1 to " + doing + " here");
+  }
 }
 
 }  // namespace
@@ -500,6 +517,7 @@ std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
   s.config = record.ToRunConfig();
   if (steps) s.config.steps = *steps;
   s.folder = folder;
+  CheckRecordedThreads(s.config.threads, out, "resume it");
   CheckUnchanged(registry, PluginKind::kEnv, record.env, allow_changed_plugins, s.warnings);
   CheckUnchanged(registry, PluginKind::kAgent, record.agent, allow_changed_plugins, s.warnings);
   if (record.boundary) {
@@ -621,6 +639,7 @@ EvalSummary EvaluateRun(const Registry& registry, const fs::path& out, int episo
                            "at least 1");
   const RunFolder folder(out);
   const RunConfig config = folder.ReadConfig().ToRunConfig();
+  CheckRecordedThreads(config.threads, out, "evaluate it");
   EvalSummary summary;
   const auto checkpoint = folder.NewestCheckpoint();
   if (!checkpoint) {

@@ -78,6 +78,38 @@ TEST(Limits, ThreadsPastTheMachinesCoresAreRefusedUnlessAllowed) {
   EXPECT_THAT(big.err, HasSubstr("threads = 100000 is too large; allowed: at most 1024"));
 }
 
+TEST(Limits, ARunRecordedWithMoreThreadsThanTheCoresResumesAndEvaluatesOnlyWhenAllowed) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (cores == 0) GTEST_SKIP() << "the machine does not tell its cores";
+  // As a run made on a bigger machine: recorded with one thread more than this one's cores.
+  const std::string over = std::to_string(cores + 1);
+  const fs::path run = Fresh("recorded-threads") / "run";
+  const std::string allow = "SPOTTER_ALLOW_THREADS=1";
+  ASSERT_EQ(SpotterWithEnv(allow, "train " + kTrain + " --threads " + over +
+                                      " --stop-at-step 500 --out '" + run.string() + "'")
+                .code,
+            3);
+  const std::string recorded = "run folder '" + run.string() +
+                               "' was recorded with threads = " + over +
+                               ", more than this machine's " + std::to_string(cores) +
+                               " cores; a run keeps its thread count: set " + allow + " to ";
+  auto o = Spotter("train --resume '" + run.string() + "'");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_EQ(Lines(o.err), 1) << o.err;
+  EXPECT_THAT(o.err, HasSubstr(recorded + "resume it here"));
+  // --threads cannot change on resume: the variable is the way on.
+  o = Spotter("train --resume '" + run.string() + "' --threads 1");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("--threads is not allowed with it"));
+  o = SpotterWithEnv(allow, "train --resume '" + run.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.err;
+  o = Spotter("eval '" + run.string() + "' --episodes 2");
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_THAT(o.err, HasSubstr(recorded + "evaluate it here"));
+  o = SpotterWithEnv(allow, "eval '" + run.string() + "' --episodes 2");
+  EXPECT_EQ(o.code, 0) << o.err;
+}
+
 TEST(Limits, StepsEvalEpisodesAndEvaluationsHaveAMaximum) {
   ExpectRefused("--env cartpole --agent random --steps 1000000000001",
                 "steps = 1000000000001 is too large; allowed: at most 1000000000000");
