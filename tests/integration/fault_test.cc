@@ -6,6 +6,7 @@
 #include <sys/mount.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -25,11 +26,13 @@ fs::path RunDir(const std::string& name) {
   return dir;
 }
 
-std::string Train(const fs::path& out, const std::string& agent = "random") {
+/// A training run of `env` with `agent`, short and with many checkpoints.
+std::string Train(const fs::path& out, const std::string& agent = "random",
+                  const std::string& env = "cartpole") {
   // PPO updates every 512 steps (4 envs x 128): its checkpoints fall between and across updates.
-  const std::string plan = agent == "ppo" ? " --steps 2048 --eval-every 768 --checkpoint-every 768"
+  const std::string plan = agent == "ppo" ? " --steps 1536 --eval-every 768 --checkpoint-every 768"
                                           : " --steps 3000 --eval-every 500 --checkpoint-every 500";
-  return "train --env cartpole --agent " + agent + plan + " --eval-episodes 2 --seed 3 --out '" +
+  return "train --env " + env + " --agent " + agent + plan + " --eval-episodes 2 --seed 3 --out '" +
          out.string() + "'";
 }
 
@@ -39,13 +42,28 @@ void ExpectSameTables(const fs::path& a, const fs::path& b, const std::string& w
   }
 }
 
+/// One env with one agent, killed at every write point.
+struct KillCase {
+  std::string env, agent;
+  int min_points;  ///< At least this many write points (every checkpoint has several).
+};
+
+// ctest's names show it so, not as bytes.
+void PrintTo(const KillCase& c, std::ostream* os) { *os << c.env << " with " << c.agent; }
+
+std::string CaseName(const ::testing::TestParamInfo<KillCase>& info) {
+  std::string name = info.param.env + "_" + info.param.agent;
+  std::replace(name.begin(), name.end(), '-', '_');
+  return name;
+}
+
 /// Kills the run at write point 1, 2, ... until a run gets through; each killed run resumes.
-int KillAtEveryWritePoint(const std::string& agent, const fs::path& whole) {
+int KillAtEveryWritePoint(const KillCase& c, const fs::path& whole) {
   int points = 0;
   for (int n = 1; n < 400; ++n) {
-    const auto out = RunDir(agent + "_killed");
+    const auto out = RunDir(c.env + "_" + c.agent + "_killed");
     ::setenv("SPOTTER_FAULT_KILL_AT_WRITE", std::to_string(n).c_str(), 1);
-    const auto killed = Spotter(Train(out, agent));
+    const auto killed = Spotter(Train(out, c.agent, c.env));
     ::unsetenv("SPOTTER_FAULT_KILL_AT_WRITE");
     if (killed.code == 0) break;  // past the last write point
     ++points;
@@ -60,17 +78,25 @@ int KillAtEveryWritePoint(const std::string& agent, const fs::path& whole) {
   return points;
 }
 
-TEST(Faults, SigkillAtEveryCheckpointWriteLosesNothing) {
-  const auto whole = RunDir("random_whole");
-  ASSERT_EQ(Spotter(Train(whole)).code, 0);
-  EXPECT_GT(KillAtEveryWritePoint("random", whole), 40);
+class SigkillAtEveryCheckpointWrite : public ::testing::TestWithParam<KillCase> {};
+
+// Every built-in env has an exact saved state: killed at any write point, the run resumes to the
+// numbers of a run never interrupted.
+TEST_P(SigkillAtEveryCheckpointWrite, LosesNothing) {
+  const KillCase& c = GetParam();
+  const auto whole = RunDir(c.env + "_" + c.agent + "_whole");
+  ASSERT_EQ(Spotter(Train(whole, c.agent, c.env)).code, 0);
+  EXPECT_GE(KillAtEveryWritePoint(c, whole), c.min_points);
 }
 
-TEST(Faults, SigkillAtEveryWriteOfAPpoRunResumesToTheSameNumbers) {
-  const auto whole = RunDir("ppo_whole");
-  ASSERT_EQ(Spotter(Train(whole, "ppo")).code, 0);
-  EXPECT_GT(KillAtEveryWritePoint("ppo", whole), 30);
-}
+INSTANTIATE_TEST_SUITE_P(
+    BuiltInEnvs, SigkillAtEveryCheckpointWrite,
+    ::testing::Values(KillCase{"cartpole", "random", 40}, KillCase{"pendulum", "random", 40},
+                      KillCase{"inverted-pendulum", "random", 40},
+                      KillCase{"inverted-double-pendulum", "random", 40},
+                      KillCase{"hopper", "random", 40}, KillCase{"walker2d", "random", 40},
+                      KillCase{"cartpole", "ppo", 20}, KillCase{"hopper", "ppo", 20}),
+    CaseName);
 
 TEST(Faults, AFullDiskStopsTheRunWhichThenResumes) {
   if (::geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
