@@ -1,12 +1,24 @@
 #include "ode_support.h"
 
+#include <dlfcn.h>
+
 #include "spotter/error.h"
 #include "spotter/format.h"
 
 namespace spotter::ode_support {
 
 void InitOde(const std::string& who) {
-  static const bool initialized = [] { return dInitODE2(0) != 0; }();
+  static const bool initialized = [] {
+    // ODE is never closed, so its library stays loaded for the life of the process: unloaded
+    // with the last env plugin, it would orphan the memory of its global initialization (what
+    // LeakSanitizer reported in scripts/sanitize.sh), and a later env plugin would initialize a
+    // fresh copy. RTLD_NOLOAD: only the library already loaded, found from one of its functions.
+    Dl_info info;
+    if (dladdr(reinterpret_cast<void*>(&dInitODE2), &info) != 0 && info.dli_fname != nullptr) {
+      dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    }
+    return dInitODE2(0) != 0;
+  }();
   SPOTTER_THROW_UNLESS(initialized, Error, who + ": dInitODE2 failed");
 }
 
