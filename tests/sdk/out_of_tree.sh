@@ -18,8 +18,13 @@ mv "$work/first" "$work/prefix"
 S="$work/prefix/bin/spotter"
 "$S" list --kind env | grep -q '^cartpole ' || { echo "installed spotter lacks cartpole"; exit 1; }
 
+# A plugin is built with the host's sanitizer flags or refused (docs/abi.md): a sanitized build
+# (scripts/sanitize.sh) builds the example with its own compile and link flags (none otherwise).
+cached() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 cmake -S "$src/examples/out-of-tree-boundary" -B "$work/example" -G Ninja \
-  -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_CXX_FLAGS="$(cached CMAKE_CXX_FLAGS)" \
+  -DCMAKE_MODULE_LINKER_FLAGS="$(cached CMAKE_MODULE_LINKER_FLAGS)" \
+  -DCMAKE_SHARED_LINKER_FLAGS="$(cached CMAKE_SHARED_LINKER_FLAGS)" >/dev/null
 cmake --build "$work/example" >/dev/null
 "$S" list --plugin-path "$work/example" | grep -q '^velocity-band  *boundary' \
   || { echo "velocity-band not listed"; exit 1; }

@@ -232,10 +232,24 @@ TEST(Registry, PluginWithAnotherEigenMaxAlignBytesIsRefused) {
 
 TEST(Registry, PluginBuiltWithAddressSanitizerIsRefusedByAHostWithout) {
   if (!fs::exists(kFixtures / "eigen_asan.so")) GTEST_SKIP() << "no -fsanitize=address here";
-  if (SPOTTER_ABI_ASAN) GTEST_SKIP() << "this test is built with ASan";
+  if (SPOTTER_ABI_ASAN) {
+    GTEST_SKIP() << "this test is built with ASan, so the fixture matches the host; the reverse "
+                    "case is PluginBuiltWithoutAddressSanitizerIsRefusedByAHostWithIt";
+  }
   const auto msg = LoadError(kFixtures / "eigen_asan.so");
   EXPECT_THAT(msg, HasSubstr("built with AddressSanitizer, the host without"));
   EXPECT_THAT(msg, HasSubstr("rebuild the plugin without -fsanitize=address"));
+}
+
+TEST(Registry, PluginBuiltWithoutAddressSanitizerIsRefusedByAHostWithIt) {
+  if (!SPOTTER_ABI_ASAN) {
+    GTEST_SKIP() << "this test is built without ASan (scripts/sanitize.sh builds it with ASan); "
+                    "the reverse case is PluginBuiltWithAddressSanitizerIsRefusedByAHostWithout";
+  }
+  const auto msg = LoadError(kFixtures / "eigen_no_asan.so");
+  EXPECT_THAT(msg, HasSubstr("built with no AddressSanitizer, the host with it"));
+  EXPECT_THAT(msg, HasSubstr("rebuild the plugin with -fsanitize=address, as the host"));
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line";
 }
 
 TEST(Registry, DiscoveryRunsNoPluginCodeAndLoadsOnFirstUse) {
