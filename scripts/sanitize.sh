@@ -16,7 +16,8 @@ sanitize="-fsanitize=address,undefined"
 flags="$sanitize -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 
 started=$SECONDS
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# Benchmarks are left out: they are timing programs, and the normal build runs their smoke test.
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPOTTER_BUILD_BENCH=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$sanitize" \
   -DCMAKE_SHARED_LINKER_FLAGS="$sanitize" -DCMAKE_MODULE_LINKER_FLAGS="$sanitize" >/dev/null
 ninja -C "$build_dir" -j "${SPOTTER_JOBS:-2}"
