@@ -9,7 +9,7 @@
 # against both builds and prints what happened; PASS means the old build shows the failure and
 # the new one does not. Faults at an exact moment come from an LD_PRELOAD library
 # (fault-repro/shim.c: SIGKILL or ENOSPC right after a given rename), so no build needs a test
-# hook. Hostile plugins are compiled against each build's own SDK headers (hostile_env.cc here,
+# hook. Hostile plugins are compiled against each build's own SDK headers (tests/fixtures/plugins/hostile_env.cc,
 # and the fixtures of tests/fixtures/plugins). A tool for people, not run by CI; it needs g++,
 # cc, jq and coreutils' timeout, and takes a few minutes.
 set -uo pipefail
@@ -212,7 +212,7 @@ case_non_std_exception() {
 
 hostile_train() {  # hostile_train SIDE MODE NAME
   local so
-  so=$(plugin "$1" "hostile_$2" "$HERE/fault-repro/hostile_env.cc" -DHOSTILE_MODE="$2" \
+  so=$(plugin "$1" "hostile_$2" "$HERE/../tests/fixtures/plugins/hostile_env.cc" -DHOSTILE_MODE="$2" \
     -DHOSTILE_NAME="\"$3\"") || { RC=99; return; }
   run "$1" 60 train --env "$3" --agent random --steps 2000 --eval-every 500 --eval-episodes 2 \
     --plugin-path "$so" --out "$(side_dir "$1")/$3"
@@ -392,7 +392,7 @@ case_sigterm_during_a_long_evaluation() {
 
 case_hung_run_in_a_sweep() {
   local so f d
-  so=$(plugin "$1" hostile_3 "$HERE/fault-repro/hostile_env.cc" -DHOSTILE_MODE=3 \
+  so=$(plugin "$1" hostile_3 "$HERE/../tests/fixtures/plugins/hostile_env.cc" -DHOSTILE_MODE=3 \
     -DHOSTILE_NAME='"hostile-hangs"') || { BAD=0 TEXT="no plugin"; return; }
   d=$(side_dir "$1")
   mkdir -p "$d/hangs"

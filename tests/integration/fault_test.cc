@@ -168,3 +168,25 @@ TEST(Faults, AStopDuringAnEvaluationEndsItAndTheEvaluationRunsAgainOnResume) {
 }
 
 }  // namespace
+
+namespace {
+
+// An env that hands back NaN or an observation of the wrong size ends the run with a message
+// naming it and the call; it never trains on garbage and exits 0.
+TEST(Faults, AnEnvThatReturnsNanOrTheWrongSizeEndsTheRunNamingIt) {
+  const std::vector<std::vector<std::string>> cases = {
+      {"nan_obs.so", "fixture-nan-obs", "returned a NaN or infinite observation or reward"},
+      {"wrong_size_obs.so", "fixture-wrong-size-obs",
+       "returned an observation of size 3; its observation space has 1"}};
+  for (const auto& c : cases) {
+    const fs::path plugin = fs::path(SPOTTER_FIXTURE_DIR) / c[0];
+    const auto out = RunDir(c[1]);
+    const auto o = Spotter("train --env " + c[1] + " --agent random --steps 2000 --plugin-path '" +
+                           plugin.string() + "' --out '" + out.string() + "'");
+    EXPECT_EQ(o.code, 1) << c[1] << ": " << o.err;
+    EXPECT_THAT(o.err, HasSubstr("env '" + c[1] + "'")) << o.err;
+    EXPECT_THAT(o.err, HasSubstr(c[2])) << o.err;
+  }
+}
+
+}  // namespace
