@@ -1,5 +1,7 @@
 #include "mujoco_model.h"
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +32,13 @@ mjModel* Compile(const std::string& who, const std::string& xml) {
   const std::lock_guard<std::mutex> lock(mutex);
   static std::once_flag handlers;
   std::call_once(handlers, [] {
+    // MuJoCo stays loaded for the life of the process, as ODE does (ode_support.cc): unloaded with
+    // the last env plugin, it would orphan what its global state holds. A later plugin sets the
+    // handlers again to its own functions before its first MuJoCo call.
+    Dl_info info;
+    if (dladdr(reinterpret_cast<void*>(&mj_loadXML), &info) != 0 && info.dli_fname != nullptr) {
+      dlopen(info.dli_fname, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    }
     mju_user_error = OnMujocoError;
     mju_user_warning = OnMujocoWarning;
   });
