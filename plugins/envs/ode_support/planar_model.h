@@ -113,7 +113,7 @@ class PlanarModel final : public planar::PlanarPhysics {
     dJointID hinge = nullptr;  // to the parent
     dJointID motor = nullptr;  // armature
     Vec2 centre0;              // capsule centre at qpos0
-    double stop_inertia = 0;   // the inertia the hinge's stop is tuned for (about the anchor)
+    double stop_inertia = 0;   // 1 / the hinge's inverse weight at qpos0 (its stop's scale)
   };
   struct Pair {
     dGeomID a, b;
@@ -126,10 +126,10 @@ class PlanarModel final : public planar::PlanarPhysics {
   dJointID root_joint_ = nullptr;  // slider or Plane2D
   dJointFeedback slider_feedback_{};
   double slider_limit_force_ = 0;
-  double slider_inertia_ = 0;
+  double slider_inertia_ = 0;  // 1 / the slider's inverse weight at qpos0 (its stop's scale)
   // A contact point's spring as ODE's soft ERP and CFM: ERP = h kp / (h kp + kd),
   // CFM = 1 / (h kp + kd).
-  double contact_erp_ = 0, contact_cfm_ = 0;  // the moving mass the slider's stop is tuned for
+  double contact_erp_ = 0, contact_cfm_ = 0;
   std::vector<Link> links_;
   std::vector<Pair> pairs_;
   int last_contacts_ = 0;
