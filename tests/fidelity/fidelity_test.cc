@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -196,10 +197,11 @@ double EpisodeLength(const Robot& r, const std::string& name, bool random) {
   return steps / 20.0;
 }
 
-/// One step from 500 random states in the air (joint angles inside their ranges, joint speeds up
-/// to 3 rad/s) with random actions: the two engines' velocity changes differ by this share of
-/// MuJoCo's (summed over the DOFs).
-double FlightStepError(const Robot& r) {
+/// `samples` single steps from the states and actions `draw` makes (seeded the same for both
+/// engines): the two engines' velocity changes differ by this share of MuJoCo's (summed over the
+/// DOFs).
+double OneStepError(const Robot& r, int samples,
+                    const std::function<State(spotter::Rng&, Eigen::VectorXd&)>& draw) {
   auto ode = Make(r.ode, {{"healthy_z_high", "1000"}});
   auto mujoco = Make(r.mujoco, {{"healthy_z_high", "1000"}});
   Eigen::VectorXd obs, action(r.actuators);
@@ -209,14 +211,8 @@ double FlightStepError(const Robot& r) {
   spotter::Rng rng(3);
   const int n = r.actuators + 3;
   Eigen::VectorXd diff = Eigen::VectorXd::Zero(n), change = Eigen::VectorXd::Zero(n);
-  for (int k = 0; k < 500; ++k) {
-    State s = Airborne(r, 5);
-    for (int j = 0; j < r.actuators; ++j) {
-      const auto& l = r.model.links[1 + j];
-      s.pos[3 + j] = l.lower + (l.upper - l.lower) * rng.Uniform(0.1, 0.9);
-      s.vel[3 + j] = rng.Uniform(-3, 3);
-      action[j] = rng.Uniform(-1, 1);
-    }
+  for (int k = 0; k < samples; ++k) {
+    const State s = draw(rng, action);
     Set(*ode, s);
     Set(*mujoco, s);
     ode->Step(action, res);
@@ -225,6 +221,21 @@ double FlightStepError(const Robot& r) {
     change += (Get(*mujoco).vel - s.vel).cwiseAbs();
   }
   return diff.sum() / change.sum();
+}
+
+/// One step from 500 random states in the air (joint angles inside their ranges, joint speeds up
+/// to 3 rad/s) with random actions.
+double FlightStepError(const Robot& r) {
+  return OneStepError(r, 500, [&r](spotter::Rng& rng, Eigen::VectorXd& action) {
+    State s = Airborne(r, 5);
+    for (int j = 0; j < r.actuators; ++j) {
+      const auto& l = r.model.links[1 + j];
+      s.pos[3 + j] = l.lower + (l.upper - l.lower) * rng.Uniform(0.1, 0.9);
+      s.vel[3 + j] = rng.Uniform(-3, 3);
+      action[j] = rng.Uniform(-1, 1);
+    }
+    return s;
+  });
 }
 
 void Report(const char* what, double ode, double mujoco) {
@@ -250,33 +261,22 @@ TEST_P(Fidelity, LimitOvershootInFlight) {
 }
 
 /// One step from 300 perturbed standing states (MuJoCo's pose after landing from qpos0, joint
-/// speeds up to 1 rad/s) with random actions, shared as FlightStepError.
+/// speeds up to 1 rad/s) with random actions.
 double StanceStepError(const Robot& r) {
-  auto ode = Make(r.ode, {{"healthy_z_high", "1000"}});
   auto mujoco = Make(r.mujoco, {{"healthy_z_high", "1000"}});
-  Eigen::VectorXd obs, action(r.actuators);
+  Eigen::VectorXd obs;
   StepResult res;
-  ode->Reset(0, obs);
   mujoco->Reset(0, obs);
   for (int t = 0; t < 40; ++t) mujoco->Step(Eigen::VectorXd::Zero(r.actuators), res);
   const State standing = Get(*mujoco);
-  spotter::Rng rng(3);
-  const int n = r.actuators + 3;
-  Eigen::VectorXd diff = Eigen::VectorXd::Zero(n), change = Eigen::VectorXd::Zero(n);
-  for (int k = 0; k < 300; ++k) {
+  return OneStepError(r, 300, [&](spotter::Rng& rng, Eigen::VectorXd& action) {
     State s = standing;
     for (int j = 0; j < r.actuators; ++j) {
       s.vel[3 + j] = rng.Uniform(-1, 1);
       action[j] = rng.Uniform(-1, 1);
     }
-    Set(*ode, s);
-    Set(*mujoco, s);
-    ode->Step(action, res);
-    mujoco->Step(action, res);
-    diff += (Get(*ode).vel - Get(*mujoco).vel).cwiseAbs();
-    change += (Get(*mujoco).vel - s.vel).cwiseAbs();
-  }
-  return diff.sum() / change.sum();
+    return s;
+  });
 }
 
 // In flight only the bodies, joints, stops, self-contacts and the integrator act. Measured:
