@@ -246,18 +246,14 @@ void A2c::Initialize(const AgentSetup& setup) {
   reward_scaler_.clip = clip_reward_;
   reward_scaler_.Reset(num_envs_);
   rollout_.Reset(obs_size_, space_.discrete ? 1 : outputs, n_steps_, num_envs_);
-  actor_packed_valid_ = false;
+  acting_.layout = &layout_;
+  acting_.space = &space_;
+  acting_.norm_obs = norm_obs_;
+  acting_.clip_obs = clip_obs_;
+  acting_.obs_rms = &obs_rms_;
+  acting_.rollout = &rollout_;
+  acting_.packed_valid = false;
   initialized_ = true;
-}
-
-void A2c::Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                    Eigen::Ref<Eigen::MatrixXf> out) const {
-  if (!norm_obs_) {
-    out = observations.cast<float>();
-    return;
-  }
-  // VecNormalize: (x - mean) / sqrt(var + 1e-8), clipped to [-clip_obs, clip_obs].
-  common::NormalizeObservations(observations, obs_rms_, clip_obs_, out);
 }
 
 void A2c::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::MatrixXd& actions) {
@@ -267,31 +263,7 @@ void A2c::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::Ma
                         std::to_string(observations.rows()) + " entries; the space has " +
                         std::to_string(obs_size_));
   }
-  const Eigen::Index cols = observations.cols();
-  if (!deterministic) rollout_.CheckTrainingAct(kWho, cols);
-  // Training: update the observation statistics with this step's observations, then normalize
-  // them into the rollout slot of this step. Evaluation: frozen statistics, nothing stored.
-  if (!deterministic && norm_obs_) obs_rms_.Update(observations);
-  const Eigen::Index first = rollout_.first();
-  x_.resize(obs_size_, cols);
-  Normalize(observations, x_);
-  if (!deterministic) rollout_.obs.middleCols(first, num_envs_) = x_;
-  if (!actor_packed_valid_) {
-    common::PackWeights(layout_.actor, params_.data(), actor_packed_);
-    actor_packed_valid_ = true;
-  }
-  common::MlpForward(layout_.actor, params_.data(), x_, actor_trace_, actor_packed_.data());
-  const Eigen::Index action_rows = space_.discrete ? 1 : layout_.actor.outputs();
-  actions.resize(action_rows, cols);
-  stored_.resize(action_rows);
-  const float* log_std = space_.discrete ? nullptr : params_.data() + layout_.log_std;
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    auto stored = deterministic ? Eigen::Ref<Eigen::VectorXf>(stored_)
-                                : Eigen::Ref<Eigen::VectorXf>(rollout_.actions.col(first + j));
-    common::ChooseAction(actor_trace_.output.col(j), log_std, space_, deterministic, rng_, stored,
-                         actions.col(j));
-  }
-  if (!deterministic) rollout_.Proposed(actions);
+  acting_.Act(kWho, params_.data(), num_envs_, rng_, observations, deterministic, actions);
 }
 
 bool A2c::Observe(const TransitionBatch& batch) {
@@ -299,7 +271,7 @@ bool A2c::Observe(const TransitionBatch& batch) {
   // The (scaled) rewards, the episode ends, and the observations to bootstrap from, normalized
   // now with this step's statistics (rollout.h).
   return rollout_.Observe(kWho, batch, reward_scaler_,
-                          [this](const auto& column, auto out) { Normalize(column, out); });
+                          [this](const auto& column, auto out) { acting_.Normalize(column, out); });
 }
 
 double A2c::LearningRate() const {
@@ -337,7 +309,7 @@ std::vector<Metric> A2c::Update() {
   } else {
     adam_.Step(params_.data(), grads_.data(), lr);
   }
-  actor_packed_valid_ = false;
+  acting_.packed_valid = false;
   ++update_;
   const double explained = common::ExplainedVariance(b.returns, values_);
   r.step = 0;
@@ -437,7 +409,7 @@ void A2c::Load(const std::filesystem::path& dir) {
   rng_.set_state(rng_state);
   update_ = update;
   rollout_ = std::move(r);
-  actor_packed_valid_ = false;
+  acting_.packed_valid = false;
 }
 
 }  // namespace spotter::agents

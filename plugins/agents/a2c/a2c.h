@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "acting.h"
 #include "adam.h"
 #include "net.h"
 #include "policy.h"
@@ -87,9 +88,6 @@ class A2c final : public Agent {
 
  private:
   void RequireInitialized(const char* call) const;
-  /// Observation normalization (frozen statistics) into float columns.
-  void Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                 Eigen::Ref<Eigen::MatrixXf> out) const;
   /// The learning rate of the update about to be made.
   double LearningRate() const;
   /// Load()'s part: the shape the state was saved with must be this agent's.
@@ -134,11 +132,10 @@ class A2c final : public Agent {
 
   // Work space.
   a2c::Work work_;
-  common::MlpTrace actor_trace_, value_trace_;
-  std::vector<float> actor_packed_;  ///< PackWeights() of the actor, for acting.
-  bool actor_packed_valid_ = false;  ///< False once the weights change.
+  common::MlpTrace value_trace_;
+  common::Acting acting_;  ///< The acting step and its scratch (agents/common/acting.h).
   Eigen::MatrixXf x_;
-  Eigen::VectorXf values_, next_values_, stored_;
+  Eigen::VectorXf values_, next_values_;
   a2c::Batch batch_;
 };
 

@@ -2,13 +2,14 @@
 # flat actor-critic network and its hand-written forward, backward and forward-mode passes
 # (net.h, with the products of gemm.h and the element-wise kernels of kernels.h), acting with its
 # outputs (policy.h), Adam and gradient clipping (adam.h), RMSprop (rmsprop.h), GAE (gae.h),
-# running statistics (running_stats.h), the on-policy rollout buffer (rollout.h) and the
+# running statistics (running_stats.h), the on-policy rollout buffer (rollout.h), a2c and trpo's
+# acting step (acting.h) and the
 # checkpoint file (state_file.h). Torch-free; its tests are in ppo_test.cc (against libtorch),
 # a2c_test.cc and trpo_test.cc.
 # Eigen's products go to the BLAS (OpenBLAS picks its kernels for the CPU at run time).
 find_package(BLAS REQUIRED)
 add_library(spotter-agent-common STATIC kernels.cc gemm.cc gemm_avx512.cc gemm_avx2.cc
-                                        gemm_generic.cc net.cc policy.cc gae.cc)
+                                        gemm_generic.cc net.cc policy.cc gae.cc acting.cc)
 # -O3 lets GCC vectorize the element-wise kernels (one clone per instruction set); sqrt sets no
 # errno, so it vectorizes too; no FMA contraction, so every clone computes the same numbers.
 set_source_files_properties(kernels.cc PROPERTIES COMPILE_OPTIONS

@@ -348,18 +348,14 @@ void Trpo::Initialize(const AgentSetup& setup) {
   reward_scaler_.clip = clip_reward_;
   reward_scaler_.Reset(num_envs_);
   rollout_.Reset(obs_size_, space_.discrete ? 1 : outputs, n_steps_, num_envs_);
-  actor_packed_valid_ = false;
+  acting_.layout = &layout_;
+  acting_.space = &space_;
+  acting_.norm_obs = norm_obs_;
+  acting_.clip_obs = clip_obs_;
+  acting_.obs_rms = &obs_rms_;
+  acting_.rollout = &rollout_;
+  acting_.packed_valid = false;
   initialized_ = true;
-}
-
-void Trpo::Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                     Eigen::Ref<Eigen::MatrixXf> out) const {
-  if (!norm_obs_) {
-    out = observations.cast<float>();
-    return;
-  }
-  // VecNormalize: (x - mean) / sqrt(var + 1e-8), clipped to [-clip_obs, clip_obs].
-  common::NormalizeObservations(observations, obs_rms_, clip_obs_, out);
 }
 
 void Trpo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::MatrixXd& actions) {
@@ -369,37 +365,13 @@ void Trpo::Act(const Eigen::MatrixXd& observations, bool deterministic, Eigen::M
                         std::to_string(observations.rows()) + " entries; the space has " +
                         std::to_string(obs_size_));
   }
-  const Eigen::Index cols = observations.cols();
-  if (!deterministic) rollout_.CheckTrainingAct(kWho, cols);
-  // Training: update the observation statistics with this step's observations, then normalize
-  // them into the rollout slot of this step. Evaluation: frozen statistics, nothing stored.
-  if (!deterministic && norm_obs_) obs_rms_.Update(observations);
-  const Eigen::Index first = rollout_.first();
-  x_.resize(obs_size_, cols);
-  Normalize(observations, x_);
-  if (!deterministic) rollout_.obs.middleCols(first, num_envs_) = x_;
-  if (!actor_packed_valid_) {
-    common::PackWeights(layout_.actor, params_.data(), actor_packed_);
-    actor_packed_valid_ = true;
-  }
-  common::MlpForward(layout_.actor, params_.data(), x_, actor_trace_, actor_packed_.data());
-  const Eigen::Index action_rows = space_.discrete ? 1 : layout_.actor.outputs();
-  actions.resize(action_rows, cols);
-  stored_.resize(action_rows);
-  const float* log_std = space_.discrete ? nullptr : params_.data() + layout_.log_std;
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    auto stored = deterministic ? Eigen::Ref<Eigen::VectorXf>(stored_)
-                                : Eigen::Ref<Eigen::VectorXf>(rollout_.actions.col(first + j));
-    common::ChooseAction(actor_trace_.output.col(j), log_std, space_, deterministic, rng_, stored,
-                         actions.col(j));
-  }
-  if (!deterministic) rollout_.Proposed(actions);
+  acting_.Act(kWho, params_.data(), num_envs_, rng_, observations, deterministic, actions);
 }
 
 bool Trpo::Observe(const TransitionBatch& batch) {
   RequireInitialized("Observe()");
   return rollout_.Observe(kWho, batch, reward_scaler_,
-                          [this](const auto& column, auto out) { Normalize(column, out); });
+                          [this](const auto& column, auto out) { acting_.Normalize(column, out); });
 }
 
 double Trpo::FitCritic(const Eigen::VectorXf& returns) {
@@ -474,7 +446,7 @@ std::vector<Metric> Trpo::Update() {
   // The natural-gradient step of the actor under the KL constraint (trpo::PolicyStep).
   trpo::PolicyStep step(layout_, pb);
   const trpo::StepResult result = step.Run(params_.data(), step_);
-  actor_packed_valid_ = false;
+  acting_.packed_valid = false;
   // The critic, after the actor (as sb3-contrib), on the returns of the rollout's values.
   const double value_loss = FitCritic(returns);
   ++update_;
@@ -577,7 +549,7 @@ void Trpo::Load(const std::filesystem::path& dir) {
   rng_.set_state(rng_state);
   update_ = update;
   rollout_ = std::move(r);
-  actor_packed_valid_ = false;
+  acting_.packed_valid = false;
 }
 
 }  // namespace spotter::agents

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "acting.h"
 #include "adam.h"
 #include "net.h"
 #include "policy.h"
@@ -132,9 +133,6 @@ class Trpo final : public Agent {
 
  private:
   void RequireInitialized(const char* call) const;
-  /// Observation normalization (frozen statistics) into float columns.
-  void Normalize(const Eigen::Ref<const Eigen::MatrixXd>& observations,
-                 Eigen::Ref<Eigen::MatrixXf> out) const;
   /// n_critic_updates epochs of Adam on minibatches of mean((V - R)^2); returns its mean.
   double FitCritic(const Eigen::VectorXf& returns);
   /// Load()'s part: the shape the state was saved with must be this agent's.
@@ -176,11 +174,10 @@ class Trpo final : public Agent {
   common::Rollout rollout_;
 
   // Work space.
-  common::MlpTrace actor_trace_, value_trace_;
-  std::vector<float> actor_packed_;  ///< PackWeights() of the actor, for acting.
-  bool actor_packed_valid_ = false;  ///< False once the weights change.
+  common::MlpTrace value_trace_;
+  common::Acting acting_;  ///< The acting step and its scratch (agents/common/acting.h).
   Eigen::MatrixXf x_, d_critic_;
-  Eigen::VectorXf values_, next_values_, stored_;
+  Eigen::VectorXf values_, next_values_;
   std::vector<Eigen::MatrixXf> scratch_;
   trpo::PolicyBatch policy_batch_;
 };
