@@ -1,7 +1,8 @@
 // fidelity_trace: where two envs of one task (the ODE port and the MuJoCo backend, say) differ
 // along the states a trained policy visits.
 //
-//     fidelity_trace RUN_DIR OTHER_ENV [--episodes N] [--every K] [--set KEY=VALUE]...
+//     fidelity_trace RUN_DIR OTHER_ENV [--episodes N] [--every K] [--closed-loop N]
+//                    [--set KEY=VALUE]...
 //
 // Runs RUN_DIR's final policy deterministically on the run's env (the run's evaluation seeds).
 // Before every step it writes the same generalized state into OTHER_ENV, steps both with the
@@ -9,7 +10,8 @@
 // qvel), which says which part of the physics a policy meets differently on the other engine
 // (contacts, stops, ...). Prints, per coordinate, the mean and largest one-step difference, and
 // every K-th step of the first episode. Also prints the episode lengths of the policy run
-// closed-loop on each env. Asserts nothing.
+// closed-loop on each env, and with --closed-loop N the first N steps of those two runs side by
+// side (qpos and action per step). Asserts nothing.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -39,6 +41,7 @@ struct Options {
   std::string other;
   int episodes = 3;
   int every = 10;
+  int closed_loop = 0;  // print the first this many steps of both closed-loop runs
   spotter::Settings other_settings;
 };
 
@@ -77,6 +80,32 @@ void TraceEpisode(Env& env, Env& other, spotter::Agent& agent, std::uint64_t see
   }
 }
 
+/// The first `steps` states (qpos) and actions of the policy run closed-loop on each env from
+/// the same seed, a line per step and env: where the two runs part.
+void PrintClosedLoop(Env& env, Env& other, spotter::Agent& agent, std::uint64_t seed, int steps) {
+  Eigen::VectorXd obs[2], qpos, qvel;
+  Env* envs[2] = {&env, &other};
+  bool done[2] = {false, false};
+  for (int k = 0; k < 2; ++k) envs[k]->Reset(seed, obs[k]);
+  Eigen::MatrixXd actions;
+  spotter::StepResult result;
+  for (int t = 0; t < steps && !(done[0] && done[1]); ++t) {
+    for (int k = 0; k < 2; ++k) {
+      if (done[k]) continue;
+      agent.Act(obs[k], true, actions);
+      envs[k]->Step(actions.col(0), result);
+      envs[k]->generalized_state()->GetState(qpos, qvel);
+      std::printf("%4d %s qpos", t, k == 0 ? "run  " : "other");
+      for (int i = 0; i < qpos.size(); ++i) std::printf(" %+.3f", qpos[i]);
+      std::printf(" | action");
+      for (int i = 0; i < actions.rows(); ++i) std::printf(" %+.2f", actions(i, 0));
+      std::printf("\n");
+      obs[k] = result.observation;
+      done[k] = result.terminated || result.truncated;
+    }
+  }
+}
+
 int Run(const Options& o) {
   spotter::Registry registry;
   registry.AddDefaultLocations();
@@ -105,6 +134,7 @@ int Run(const Options& o) {
   std::printf("\nmax  |diff|:");
   for (int i = 0; i < worst.size(); ++i) std::printf(" %.2e", worst[i]);
   std::printf("\n");
+  if (o.closed_loop > 0) PrintClosedLoop(*env, *other, *agent, seed, o.closed_loop);
   for (Env* target : {env.get(), other.get()}) {
     const auto totals =
         spotter::RunEpisode(*target, nullptr, seed, spotter::AgentActor(*agent, true));
@@ -120,8 +150,8 @@ int Run(const Options& o) {
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
-                 "usage: fidelity_trace RUN_DIR OTHER_ENV [--episodes N] [--every K] [--set "
-                 "KEY=VALUE]...\n");
+                 "usage: fidelity_trace RUN_DIR OTHER_ENV [--episodes N] [--every K] "
+                 "[--closed-loop N] [--set KEY=VALUE]...\n");
     return 2;
   }
   Options o;
@@ -133,6 +163,8 @@ int main(int argc, char** argv) {
       o.episodes = std::stoi(argv[i + 1]);
     else if (key == "--every")
       o.every = std::stoi(argv[i + 1]);
+    else if (key == "--closed-loop")
+      o.closed_loop = std::stoi(argv[i + 1]);
     else if (key == "--set")
       o.other_settings.push_back(spotter::SplitSetting("--set", argv[i + 1]));
   }
