@@ -11,13 +11,19 @@ planar::LocomotionSpec Spec(const ParamValues& v) {
   planar::LocomotionSpec s = planar::HopperSpec(v);
   s.who = "env 'mujoco-hopper'";
   s.tag = "mujoco-hopper/1";
-  s.substeps = s.model.mujoco.frame_skip;
+  s.substeps = static_cast<int>(v.GetInt("substeps"));
   return s;
 }
 
 }  // namespace
 
-ParamSchema MujocoHopper::Schema() { return planar::HopperSchema(); }
+ParamSchema MujocoHopper::Schema() {
+  return planar::HopperSchema()
+      .Int("substeps", planar::HopperModel().mujoco.frame_skip, "",
+           "MuJoCo RK4 steps per 0.008 s step (Gymnasium's frame_skip: 4 of 2 ms); more give a "
+           "finer reference")
+      .Range(1, 1000);
+}
 
 MujocoHopper::MujocoHopper(const ParamValues& values)
     : LocomotionEnv(Spec(values), mujoco_support::MakeMujocoPhysics) {}
