@@ -280,28 +280,28 @@ double StanceStepError(const Robot& r) {
 }
 
 // In flight only the bodies, joints, stops, self-contacts and the integrator act. Measured:
-// Hopper 7.6% (about 12% with friction on its frictionless self-contacts; 44% on version 1, whose
-// stops were hard too), Walker2d 1.0%; with more ODE substeps Walker2d's shrinks toward 0
-// (integration error) and Hopper's stays near 3% (its self-contacts).
+// Hopper 4.5% (4 ODE steps of 2 ms; 44% on version 1, whose stops were hard), Walker2d 1.0% (2 of
+// 4 ms). With more ODE substeps both shrink toward 0: what is left is ODE's semi-implicit Euler
+// against MuJoCo's RK4.
 TEST_P(Fidelity, OneStepInFlight) {
   const Robot r = robot();
   const double worst = FlightStepError(r);
   std::printf("%-28s one-step velocity changes differ by %.1f%%\n", (r.ode + " in flight").c_str(),
               100 * worst);
-  EXPECT_LT(worst, 0.09);
+  EXPECT_LT(worst, 0.07);
 }
 
-// On the floor the contacts act too, and there the engines still differ most: Hopper 14.5%,
-// Walker2d 26.4% (version 1: 36.5% and 30.0%). MuJoCo scales each contact's softness by the
-// touching body's inverse weight and damps it with its B; the port's contact is one spring for
-// every body, matched to the whole robot's resting depth and rebound. Closing this gap is what
-// policy transfer needs (docs/envs.md section 11); the bound guards what was reached.
+// On the floor the contacts act too. Measured: Hopper 3.8%, Walker2d 11.5% (5.2% at 4 ODE steps
+// of 2 ms; the rest is the integrator). Version 1 (hard stops, stiff springs): 36.5% and 30.0%;
+// version 2 (MuJoCo's stop impedance through ODE's stops, one calibrated spring per contact
+// point): 14.5% and 26.4%. Version 3 writes MuJoCo's contact pyramid and limits as ODE rows
+// (plugins/envs/ode_support/planar_model.h).
 TEST_P(Fidelity, OneStepInStance) {
   const Robot r = robot();
   const double error = StanceStepError(r);
   std::printf("%-28s one-step velocity changes differ by %.1f%%\n", (r.ode + " in stance").c_str(),
               100 * error);
-  EXPECT_LT(error, 0.3);
+  EXPECT_LT(error, 0.14);
 }
 
 TEST_P(Fidelity, RestingPenetration) {

@@ -11,11 +11,8 @@ namespace {
 planar::LocomotionSpec Spec(const ParamValues& v) {
   planar::LocomotionSpec s = planar::HopperSpec(v);
   s.who = "env 'hopper'";
-  s.tag = "hopper/2";  // 2: MuJoCo-matched limits and contacts
+  s.tag = "hopper/3";  // 2: MuJoCo-matched limits; 3: and MuJoCo's contact impedance
   s.substeps = static_cast<int>(v.GetInt("substeps"));
-  s.model.contacts.ode_stiffness = v.GetDouble("contact_stiffness");
-  s.model.contacts.ode_damping = v.GetDouble("contact_damping");
-  s.model.contacts.ode_friction_damping = v.GetDouble("contact_friction_damping");
   return s;
 }
 
@@ -23,21 +20,10 @@ planar::LocomotionSpec Spec(const ParamValues& v) {
 
 ParamSchema Hopper::Schema() {
   return planar::HopperSchema()
-      .Int("substeps", 2, "",
-           "ODE dWorldStep calls per 0.008 s step (MuJoCo: 4 RK4 steps of 2 ms; 2 steps of 4 ms "
-           "match it in the fidelity suite at 3x its speed)")
-      .Range(1, 1000)
-      .Double("contact_stiffness", planar::HopperModel().contacts.ode_stiffness, "N/m",
-              "stiffness of each ODE contact point's normal spring (MuJoCo-matched)")
-      .Range(1, 1e9)
-      .Double("contact_damping", planar::HopperModel().contacts.ode_damping, "N s/m",
-              "damping of each ODE contact point's normal spring (MuJoCo-matched)")
-      .Range(0, 1e9)
-      .Double("contact_friction_damping", planar::HopperModel().contacts.ode_friction_damping,
-              "N s/m",
-              "friction softness: below the friction limit a contact slides at force / this "
-              "(0: friction holds)")
-      .Range(0, 1e9);
+      .Int("substeps", 4, "",
+           "ODE dWorldStep calls per 0.008 s step (MuJoCo takes 4 RK4 steps of 2 ms; "
+           "tests/fidelity holds at the default)")
+      .Range(1, 1000);
 }
 
 Hopper::Hopper(const ParamValues& values)
@@ -45,5 +31,5 @@ Hopper::Hopper(const ParamValues& values)
 
 }  // namespace spotter::envs
 
-SPOTTER_PLUGIN(spotter::envs::Hopper, kEnv, "hopper", "2.0.0",
+SPOTTER_PLUGIN(spotter::envs::Hopper, kEnv, "hopper", "3.0.0",
                "Gymnasium Hopper-v5 (hop forward on one leg without falling) simulated on ODE")

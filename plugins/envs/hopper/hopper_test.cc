@@ -161,7 +161,9 @@ TEST(Hopper, FirstStepIsAFreeFall) {
   env->Step(Eigen::VectorXd::Zero(3), r);
   const Q q = Get(*env);
   EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 2e-4);
-  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 12) * kG * kH * kH, 1e-9);
+  // MuJoCo: RK4 is exact for a constant force; ODE: 4 semi-implicit Euler steps of kH fall
+  // (1 + 2 + 3 + 4) g kH^2.
+  EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 10) * kG * kH * kH, 1e-9);
   EXPECT_NEAR(q.vel[1], -kG * kDt, 1e-9);
   EXPECT_NEAR(q.pos[0], 0, 1e-12);
   for (int i = 2; i < 6; ++i) EXPECT_NEAR(q.pos[i], 0, 1e-9) << i;
@@ -171,7 +173,7 @@ TEST(Hopper, FirstStepIsAFreeFall) {
 
 // A standing hopper sinks into the floor as on MuJoCo: Gymnasium's model (contact solimp 0.8,
 // the pyramidal cone at mu = 2, a 1 mm margin) lets it settle about 3.9 mm below z = 0; after
-// 30 steps it is still sinking slowly. Measured at step 30: ODE -2.83 mm, MuJoCo -2.91 mm.
+// 30 steps it is still sinking slowly. Measured at step 30: ODE -2.96 mm, MuJoCo -2.91 mm.
 TEST(Hopper, StandsOnTheFloorWithMujocosPenetration) {
   auto env = SettledHopper(30);
   const Q q = Get(*env);

@@ -12,12 +12,12 @@ ParamSchema InvertedDoublePendulum::Schema() {
 }
 
 InvertedDoublePendulum::InvertedDoublePendulum(const ParamValues& values)
-    : InvertedDoublePendulumEnv("env 'inverted-double-pendulum'", "inverted-double-pendulum/2",
+    : InvertedDoublePendulumEnv("env 'inverted-double-pendulum'", "inverted-double-pendulum/3",
                                 ode_support::MakeOdePhysics,
                                 static_cast<int>(values.GetInt("substeps")), values) {}
 
 }  // namespace spotter::envs
 
-SPOTTER_PLUGIN(spotter::envs::InvertedDoublePendulum, kEnv, "inverted-double-pendulum", "2.0.0",
+SPOTTER_PLUGIN(spotter::envs::InvertedDoublePendulum, kEnv, "inverted-double-pendulum", "3.0.0",
                "Gymnasium InvertedDoublePendulum-v5 (balance two stacked poles on a forced cart) "
                "simulated on ODE")

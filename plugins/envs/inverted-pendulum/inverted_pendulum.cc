@@ -12,11 +12,11 @@ ParamSchema InvertedPendulum::Schema() {
 }
 
 InvertedPendulum::InvertedPendulum(const ParamValues& values)
-    : InvertedPendulumEnv("env 'inverted-pendulum'", "inverted-pendulum/2",
+    : InvertedPendulumEnv("env 'inverted-pendulum'", "inverted-pendulum/3",
                           ode_support::MakeOdePhysics, static_cast<int>(values.GetInt("substeps")),
                           values) {}
 
 }  // namespace spotter::envs
 
-SPOTTER_PLUGIN(spotter::envs::InvertedPendulum, kEnv, "inverted-pendulum", "2.0.0",
+SPOTTER_PLUGIN(spotter::envs::InvertedPendulum, kEnv, "inverted-pendulum", "3.0.0",
                "Gymnasium InvertedPendulum-v5 (balance a pole on a forced cart) simulated on ODE")

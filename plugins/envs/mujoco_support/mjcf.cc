@@ -24,12 +24,16 @@ std::string N(double v) {
 /// An x-z point as an MJCF vector "x 0 z".
 std::string P(Vec2 v) { return N(v.x) + " 0 " + N(v.z); }
 
+std::string Solref(const planar::Softness& s) { return N(s.timeconst) + " 1"; }
+std::string Solimp(const planar::Softness& s) {
+  return N(s.dmin) + " " + N(s.dmax) + " " + N(s.width) + " " + N(s.midpoint) + " " + N(s.power);
+}
+
 /// A joint's limit attributes: the range and MuJoCo's soft-constraint parameters, or none.
 std::string Limit(double lower, double upper, const LimitSoftness& soft) {
   if (std::isinf(lower) && std::isinf(upper)) return " limited=\"false\"";
   return " limited=\"true\" range=\"" + N(lower) + " " + N(upper) + "\" solreflimit=\"" +
-         N(soft.timeconst) + " 1\" solimplimit=\"" + N(soft.dmin) + " " + N(soft.dmax) + " " +
-         N(soft.width) + "\"";
+         Solref(soft) + "\" solimplimit=\"" + Solimp(soft) + "\"";
 }
 
 /// A contact-capable geom's attributes: who it touches, friction, margin and softness.
@@ -40,8 +44,8 @@ std::string Contact(bool collides, bool floor, int condim, double friction, cons
   const bool affinity = floor || c.self_collision;
   return " contype=\"1\" conaffinity=\"" + std::string(affinity ? "1" : "0") + "\" condim=\"" +
          std::to_string(condim) + "\" friction=\"" + N(friction) + " 0.005 0.0001\" margin=\"" +
-         N(c.margin) + "\" solref=\"" + N(c.timeconst) + " 1\" solimp=\"" + N(c.dmin) + " " +
-         N(c.dmax) + " " + N(c.width) + "\"";
+         N(c.margin) + "\" solref=\"" + Solref(c.softness) + "\" solimp=\"" + Solimp(c.softness) +
+         "\"";
 }
 
 /// The root's joints: the slider along x, or rootx, rootz (ref: qpos[1] at qpos0) and rooty.

@@ -128,4 +128,21 @@ TEST(MujocoModel, InverseWeightsAreMujocosDofInvweight0) {
   }
 }
 
+// The scale of MuJoCo's contact softness (body_invweight0) likewise, per link.
+TEST(MujocoModel, BodyInverseWeightsAreMujocosBodyInvweight0) {
+  for (const ModelSpec& spec :
+       {spotter::planar::HopperModel(), spotter::planar::Walker2dModel(),
+        spotter::planar::InvertedPendulumModel(), spotter::planar::InvertedDoublePendulumModel()}) {
+    MujocoModel model("test", WithStep(spec, 0.002));
+    const std::vector<double> weights = spotter::planar::BodyInverseWeights(spec);
+    ASSERT_EQ(weights.size(), spec.links.size()) << spec.name;
+    for (std::size_t i = 0; i < spec.links.size(); ++i) {
+      const int body = mj_name2id(model.model(), mjOBJ_BODY, spec.links[i].name.c_str());
+      ASSERT_GE(body, 1) << spec.name << " " << spec.links[i].name;
+      EXPECT_NEAR(weights[i] / model.model()->body_invweight0[2 * body], 1.0, 1e-6)
+          << spec.name << " " << spec.links[i].name;
+    }
+  }
+}
+
 }  // namespace

@@ -25,11 +25,10 @@ double BodyPitch(dBodyID body) {
   return -std::atan2(r[4], r[0]);
 }
 
-/// The ODE stop parameters that reproduce MuJoCo's limit impedance (see LimitSoftness).
-void SetSoftStop(dJointID joint, bool slider, double h, const LimitSoftness& soft, double inertia) {
-  const double d = soft.dmax;
-  const double k = 1.0 / (soft.dmax * soft.dmax * soft.timeconst * soft.timeconst);
-  const double erp = h * h * k * d;
+/// The ODE stop parameters that reproduce MuJoCo's limit impedance d (see LimitSoftness).
+void SetSoftStop(dJointID joint, bool slider, double h, const LimitSoftness& soft, double d,
+                 double inertia) {
+  const double erp = h * h * soft.Stiffness() * d;
   const double cfm = h * (1 - d) / (d * inertia);
   if (slider) {
     dJointSetSliderParam(joint, dParamStopERP, erp);
@@ -90,7 +89,7 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
     if (std::isfinite(spec_.slider_upper))
       dJointSetSliderParam(root_joint_, dParamHiStop, spec_.slider_upper);
     slider_inertia_ = 1 / weights[0];
-    SetSoftStop(root_joint_, true, spec_.h, spec_.limits, slider_inertia_);
+    SetSoftStop(root_joint_, true, spec_.h, spec_.limits, spec_.limits.dmin, slider_inertia_);
     dJointSetFeedback(root_joint_, &slider_feedback_);
   } else {
     root_joint_ = dJointCreatePlane2D(world_, nullptr);
@@ -106,10 +105,7 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
     dJointAttach(link.hinge, link.body, parent);
     dJointSetHingeAnchor(link.hinge, l.anchor.x, l.anchor.z, 0);
     dJointSetHingeAxis(link.hinge, 0, 0, -l.axis);
-    if (std::isfinite(l.lower)) dJointSetHingeParam(link.hinge, dParamLoStop, l.lower);
-    if (std::isfinite(l.upper)) dJointSetHingeParam(link.hinge, dParamHiStop, l.upper);
     link.stop_inertia = 1 / weights[root_dofs() + i - 1];
-    SetSoftStop(link.hinge, false, spec_.h, spec_.limits, link.stop_inertia);
     if (l.armature > 0) {
       link.motor = dJointCreateAMotor(world_, nullptr);
       dJointAttach(link.motor, link.body, parent);
@@ -123,15 +119,17 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
 
   // The contact pairs: every colliding link with the floor, and non-adjacent colliding links
   // with each other when the model allows it; friction is the max of the two geoms.
+  // A pair's softness scale is the sum of its links' translational inverse weights at qpos0
+  // (the floor's is 0), as MuJoCo's.
   const planar::ContactSpec& c = spec_.contacts;
-  contact_erp_ = spec_.h * c.ode_stiffness / (spec_.h * c.ode_stiffness + c.ode_damping);
-  contact_cfm_ = 1 / (spec_.h * c.ode_stiffness + c.ode_damping);
+  const std::vector<double> body_weights = planar::BodyInverseWeights(spec_);
   if (c.floor) {
     // MuJoCo's margin holds the bodies that much higher above the floor.
     floor_ = dCreatePlane(nullptr, 0, 1, 0, c.margin);
     for (std::size_t i = 0; i < links.size(); ++i) {
       if (links[i].collides)
-        pairs_.push_back({links_[i].geom, floor_, std::max(links[i].friction, c.floor_friction)});
+        pairs_.push_back({links_[i].geom, floor_, std::max(links[i].friction, c.floor_friction),
+                          body_weights[i]});
     }
   }
   if (c.self_collision) {
@@ -142,7 +140,7 @@ PlanarModel::PlanarModel(std::string who, const ModelSpec& spec)
           continue;
         // Two links touch with the links' condim: 1 is frictionless (the hopper's).
         const double mu = c.link_condim == 1 ? 0.0 : std::max(links[i].friction, links[j].friction);
-        pairs_.push_back({links_[i].geom, links_[j].geom, mu});
+        pairs_.push_back({links_[i].geom, links_[j].geom, mu, body_weights[i] + body_weights[j]});
       }
     }
   }
@@ -225,18 +223,18 @@ void PlanarModel::Step(const double* force) {
     const dBodyID root = links_[0].body;
     const double x = dJointGetSliderPosition(root_joint_);
     const double v = dBodyGetLinearVel(root)[0];
-    const double f = force[0] - spec_.slider_damping * v +
-                     StopDamping(x, v, spec_.slider_lower, spec_.slider_upper, slider_inertia_);
+    const double f =
+        force[0] - spec_.slider_damping * v +
+        SoftStop(root_joint_, true, x, v, spec_.slider_lower, spec_.slider_upper, slider_inertia_);
     if (f != 0) dBodyAddForce(root, f, 0, 0);
   }
   for (std::size_t i = 1; i < links_.size(); ++i) {
     const Link& link = links_[i];
     const double qdot = dJointGetHingeAngleRate(link.hinge);
     const LinkSpec& l = spec_.links[i];
-    const double torque =
-        force[root_dofs() + i - 1] - l.damping * qdot +
-        StopDamping(dJointGetHingeAngle(link.hinge), qdot, l.lower, l.upper, link.stop_inertia);
+    const double torque = force[root_dofs() + i - 1] - l.damping * qdot;
     if (torque != 0) dJointAddHingeTorque(link.hinge, torque);
+    AddStopRow(link, l, dJointGetHingeAngle(link.hinge), qdot);
     // The armature motor holds the current joint speed against a compliance of h / armature.
     if (link.motor != nullptr) dJointSetAMotorParam(link.motor, dParamVel, qdot);
   }
@@ -248,18 +246,7 @@ void PlanarModel::Step(const double* force) {
   for (const Pair& pair : pairs_) {
     const int count = dCollide(pair.a, pair.b, kMaxPoints, points, sizeof(dContactGeom));
     for (int k = 0; k < count; ++k) {
-      dContact contact{};
-      contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-      if (spec_.contacts.ode_friction_damping > 0) {
-        contact.surface.mode |= dContactSlip1 | dContactSlip2;
-        contact.surface.slip1 = contact.surface.slip2 = 1 / spec_.contacts.ode_friction_damping;
-      }
-      contact.surface.mu = pair.mu;
-      contact.surface.soft_erp = contact_erp_;
-      contact.surface.soft_cfm = contact_cfm_;
-      contact.geom = points[k];
-      const dJointID j = dJointCreateContact(world_, contact_group_, &contact);
-      dJointAttach(j, dGeomGetBody(points[k].g1), dGeomGetBody(points[k].g2));
+      AddContactRows(pair, points[k]);
       ++last_contacts_;
     }
   }
@@ -273,15 +260,87 @@ void PlanarModel::Step(const double* force) {
   slider_limit_force_ = stop_engaged ? slider_feedback_.f1[0] : 0.0;
 }
 
-double PlanarModel::StopDamping(double q, double v, double lower, double upper,
-                                double inertia) const {
-  // Engaged as ODE engages a stop (at or past it), and only while moving further in: see
-  // LimitSoftness in the header for the algebra.
+void PlanarModel::AddStopRow(const Link& link, const LinkSpec& l, double q, double qdot) {
+  // A violated limit as one frictionless contact row between child and parent at a point 1 m
+  // from the anchor along x, normal along ODE's y: the hinge holds the anchor, so the row's
+  // separation rate is the limit's (q - lower or upper - q) and its force a pure torque (see the
+  // header).
+  const double side = q <= l.lower ? 1 : (q >= l.upper ? -1 : 0);
+  if (side == 0) return;
+  const double violation = side > 0 ? l.lower - q : q - l.upper;
+  const LimitSoftness& soft = spec_.limits;
+  const double h = spec_.h, d = soft.Impedance(violation);
+  dVector3 anchor;
+  dJointGetHingeAnchor(link.hinge, anchor);
+  dContact row{};
+  row.geom.pos[0] = anchor[0] + 1;
+  row.geom.pos[1] = anchor[1];
+  row.geom.pos[2] = anchor[2];
+  row.geom.normal[1] = -l.axis * side;
+  row.geom.depth = violation;
+  row.surface.mode = dContactSoftERP | dContactSoftCFM | dContactMotionN;
+  row.surface.mu = 0;
+  row.surface.soft_erp = h * h * soft.Stiffness() * d;
+  row.surface.soft_cfm = h * (1 - d) / (d * link.stop_inertia);
+  row.surface.motionN = side * qdot * (1 - soft.Damping() * h);
+  const dJointID j = dJointCreateContact(world_, contact_group_, &row);
+  dJointAttach(j, link.body, links_[l.parent].body);
+}
+
+void PlanarModel::AddContactRows(const Pair& pair, const dContactGeom& point) {
+  // See the header for the algebra: MuJoCo's pyramid edges as frictionless ODE rows, each with
+  // MuJoCo's regularizer and reference acceleration.
+  const planar::Softness& soft = spec_.contacts.softness;
+  const double h = spec_.h, mu = pair.mu;
+  const double imp = soft.Impedance(point.depth);
+  const double scale = pair.weight * (1 - imp) / imp;
+  // Relative velocity of the two bodies at the point (body 2 may be the static floor).
+  dVector3 v1 = {0, 0, 0}, v2 = {0, 0, 0};
+  const dBodyID b1 = dGeomGetBody(point.g1), b2 = dGeomGetBody(point.g2);
+  if (b1 != nullptr) dBodyGetPointVel(b1, point.pos[0], point.pos[1], point.pos[2], v1);
+  if (b2 != nullptr) dBodyGetPointVel(b2, point.pos[0], point.pos[1], point.pos[2], v2);
+  const double v[3] = {v1[0] - v2[0], v1[1] - v2[1], v1[2] - v2[2]};
+  // One row along the unit direction u with regularizer r, its spring divided by spring_scale.
+  auto row = [&](const double u[3], double r, double spring_scale) {
+    dContact c{};
+    c.geom = point;
+    for (int k = 0; k < 3; ++k) c.geom.normal[k] = u[k];
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactMotionN;
+    c.surface.mu = 0;
+    c.surface.soft_erp = h * h * soft.Stiffness() * imp / spring_scale;
+    c.surface.soft_cfm = h * r;
+    c.surface.motionN = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) * (1 - soft.Damping() * h);
+    const dJointID j = dJointCreateContact(world_, contact_group_, &c);
+    dJointAttach(j, b1, b2);
+  };
+  const double n[3] = {point.normal[0], point.normal[1], point.normal[2]};
+  if (mu == 0) {
+    row(n, scale, 1);
+    return;
+  }
+  // The pyramid's regularizer; the two edges across the plane act along n alone (one row of
+  // half the regularizer), the two in it along (n +- mu t) / sqrt(1 + mu^2).
+  const double r_edge = 2 * mu * mu * (1 + mu * mu) * scale;
+  row(n, r_edge / 2, 1);
+  const double len = std::hypot(n[0], n[1]), t[2] = {n[1] / len, -n[0] / len};
+  const double norm = std::sqrt(1 + mu * mu);
+  for (double side : {1.0, -1.0}) {
+    const double u[3] = {(n[0] + side * mu * t[0]) / norm, (n[1] + side * mu * t[1]) / norm,
+                         n[2] / norm};
+    row(u, r_edge / (norm * norm), norm);
+  }
+}
+
+double PlanarModel::SoftStop(dJointID joint, bool slider, double q, double v, double lower,
+                             double upper, double inertia) const {
+  // Engaged as ODE engages a stop (at or past it); see LimitSoftness in the header for the
+  // algebra. The impedance follows the violation, the damping acts only while moving further in.
+  const double violation = q >= upper ? q - upper : (q <= lower ? lower - q : 0.0);
+  const double d = spec_.limits.Impedance(violation);
+  SetSoftStop(joint, slider, spec_.h, spec_.limits, d, inertia);
   const bool into = (q <= lower && v < 0) || (q >= upper && v > 0);
   if (!into) return 0;
-  const double d = spec_.limits.dmax;
-  const double b = 2 / (spec_.limits.dmax * spec_.limits.timeconst);
-  return inertia * d / (1 - d) * (1 / spec_.h - b) * v;
+  return inertia * d / (1 - d) * (1 / spec_.h - spec_.limits.Damping()) * v;
 }
 
 void PlanarModel::LinkPose(int i, double& x, double& z, double& pitch) const {

@@ -20,32 +20,40 @@
 // every substep: the motor then resists a change of joint speed with a torque -armature * qddot,
 // exactly the extra diagonal entry MuJoCo adds to the mass matrix.
 //
-// Joint limits, matched to MuJoCo's. A violated MuJoCo limit (planar_spec.h's LimitSoftness)
-// gives the joint the acceleration (1 - d) a0 + d (-B v - K d r): a0 the acceleration without
-// the limit, r the violation, v its rate, B = 2 / (dmax tc), K = 1 / (dmax tc)^2. An ODE stop
-// row with CFM = h (1 - d) / (d I) and ERP = h^2 K d gives
-// (1 - d') a0 + d' (-v / h - K d r), d' = A / (A + (1 - d) / (d I)) with A the joint's true
-// inverse inertia at this instant (the LCP's diagonal). MuJoCo scales its regularizer the same
-// way by the inverse weight at qpos0, so with 1 / I = that weight (planar::InverseWeights, equal
-// to MuJoCo's dof_invweight0: tested) d' is MuJoCo's effective impedance in every pose: the same
-// leak of the pushing force and the same stiffness,
-// but a damping of 1 / h = 500 /s where MuJoCo has B = 105 /s, so an ODE stop swallows an
-// impact within a substep that MuJoCo lets in by about v / B (0.05 against 0.40 rad for a
-// walker's ankle in flight). While the joint moves further into a stop, an extra torque
-// I d / (1 - d) (1 / h - B) v on the joint (StopDamping) turns ODE's 1 / h into MuJoCo's B
-// exactly, since the stop row passes (1 - d') of it on and (1 - d') I d / (1 - d) A = d': the
-// overshoot then matches MuJoCo's
-// (the fidelity suite, tests/fidelity). Moving out of a stop it is left alone: there the row
-// could let go and the torque would act in full.
+// Joint limits and contacts are MuJoCo's soft constraints written as ODE rows. ODE's dWorldStep
+// solves (A + CFM / h) f = target - a0 over all rows at once, with f >= 0 on one-sided rows; MuJoCo
+// solves (A + R) f = a_ref - a0 with the same true A = J M^-1 J^T. So a row with CFM = h R,
+// ERP = h^2 K d (the spring K d r of a_ref through ODE's depth term) and a target velocity of
+// (J v) (1 - B h) (which turns ODE's own -J v / h into a_ref's -B J v) is MuJoCo's row exactly,
+// bounds included, in every pose and together with every other active row. Here d is MuJoCo's
+// impedance at the row's violation r (planar_spec.h's Softness: solimp's curve from dmin to dmax),
+// K = 1 / (dmax tc)^2 and B = 2 / (dmax tc).
+//
+// A violated joint limit (at or past it) is one frictionless contact row between the child and
+// the parent at a point 1 m from the anchor along x with its normal along ODE's y: the hinge holds
+// the anchor, so the row's separation rate is the limit's (q - lower, or upper - q) and its force
+// a pure joint torque. Its R is (1 - d) / d times the joint's inverse weight at qpos0
+// (planar::InverseWeights, tested equal to MuJoCo's dof_invweight0). ODE's own hinge stops, whose
+// target is -v / h, are not used: they swallowed an impact within a substep that MuJoCo lets in by
+// about v / B (0.05 against 0.40 rad for a walker's ankle in flight). The cart's slider keeps an
+// ODE stop (its force is read back as a signal), with CFM and ERP as above and, while it moves
+// further in, an extra force I d / (1 - d) (1 / h - B) v that gives it MuJoCo's damping when it is
+// the only active row, as it is on the pendulum tasks (SoftStop).
 //
 // Contacts come from an explicit list of geom pairs (the filters: which links touch the floor,
-// which touch each other), with the pair's friction (the max of the two geoms, as MuJoCo mixes
-// it) and ODE's friction pyramid (dContactApprox1, MuJoCo's pyramidal cone). The floor is raised
-// by MuJoCo's contact margin. Each contact point's normal row is a spring and damper
-// (ContactSpec's ode_stiffness, ode_damping; as ODE's ERP = h kp / (h kp + kd),
-// CFM = 1 / (h kp + kd)), calibrated per robot so that it rests as deep in the floor and
-// rebounds from a drop as high as on MuJoCo, whose contact impedance on a pyramidal cone has
-// no closed form worth copying here.
+// which touch each other), with the pair's friction mu (the max of the two geoms, as MuJoCo mixes
+// it). The floor is raised by MuJoCo's contact margin. MuJoCo turns a point with friction into
+// the four edges n +- mu t1, n +- mu t2 of a friction pyramid, each edge force >= 0, all four
+// regularized by R = 2 mu^2 (1 + mu^2) w (1 - d) / d, w the sum of the two bodies' translational
+// inverse weights at qpos0 (planar::BodyInverseWeights, tested equal to MuJoCo's
+// body_invweight0), t1 along the capsule's axis on the floor (in the plane of motion). A planar
+// robot never moves along t2, so those two edges act along n alone: one ODE row along n with
+// R / 2. The other two are ODE rows along u = (n +- mu t1) / s, s = sqrt(1 + mu^2), with R / s^2
+// and the spring divided by s (the row is the edge scaled by 1 / s). No ODE friction row is used:
+// the edges are the cone, as in MuJoCo, and they make its friction soft (a steady push below the
+// friction limit creeps). A frictionless pair (the hopper's links, condim 1) is the normal row
+// alone with R = w (1 - d) / d. Nothing is calibrated: the standing depth, the drop rebound and
+// the slide follow (tests/fidelity).
 #pragma once
 
 #include <ode/ode.h>
@@ -103,9 +111,11 @@ class PlanarModel final : public planar::PlanarPhysics {
   void Restore(const std::vector<double>& saved) override;
 
  private:
-  /// The extra force along a stopped joint that gives its stop MuJoCo's damping (see above): 0
-  /// unless the joint is at or past a stop and moving further in.
-  double StopDamping(double q, double v, double lower, double upper, double inertia) const;
+  /// Sets a stop's ERP and CFM to MuJoCo's impedance at the joint's violation and returns the
+  /// extra force along the joint that gives the stop MuJoCo's damping (see above): 0 unless the
+  /// joint is at or past a stop and moving further in.
+  double SoftStop(dJointID joint, bool slider, double q, double v, double lower, double upper,
+                  double inertia) const;
 
   struct Link {
     dBodyID body = nullptr;
@@ -118,7 +128,12 @@ class PlanarModel final : public planar::PlanarPhysics {
   struct Pair {
     dGeomID a, b;
     double mu;
+    double weight;  // the sum of the two links' translational inverse weights at qpos0
   };
+  /// A hinge's violated limit as a contact row (none when within its range).
+  void AddStopRow(const Link& link, const planar::LinkSpec& l, double q, double qdot);
+  /// One contact point of `pair` as ODE rows with MuJoCo's impedance (see above).
+  void AddContactRows(const Pair& pair, const dContactGeom& point);
 
   dWorldID world_ = nullptr;
   dJointGroupID contact_group_ = nullptr;
@@ -127,9 +142,6 @@ class PlanarModel final : public planar::PlanarPhysics {
   dJointFeedback slider_feedback_{};
   double slider_limit_force_ = 0;
   double slider_inertia_ = 0;  // 1 / the slider's inverse weight at qpos0 (its stop's scale)
-  // A contact point's spring as ODE's soft ERP and CFM: ERP = h kp / (h kp + kd),
-  // CFM = 1 / (h kp + kd).
-  double contact_erp_ = 0, contact_cfm_ = 0;
   std::vector<Link> links_;
   std::vector<Pair> pairs_;
   int last_contacts_ = 0;

@@ -31,9 +31,18 @@ std::string JointName(const LinkSpec& link) {
   return link.joint.empty() ? link.name + "_joint" : link.joint;
 }
 
-std::vector<double> InverseWeights(const ModelSpec& spec) {
-  // Each link's centre velocity (x, z) and rate are linear in qdot: rows of a Jacobian built
-  // outward from the root at qpos0; M = sum_i J_i^T diag(m_i, m_i, I_i) J_i plus the armature.
+namespace {
+
+/// The model at qpos0: each link centre's velocity (x, z) and rate as rows of a Jacobian in
+/// qdot, and the joint-space mass matrix (armature included).
+struct Qpos0Inertia {
+  std::vector<Eigen::MatrixXd> jac;  // 3 x n per link
+  Eigen::MatrixXd inverse_mass;      // n x n
+};
+
+Qpos0Inertia InertiaAtQpos0(const ModelSpec& spec) {
+  // The Jacobians are built outward from the root; M = sum_i J_i^T diag(m_i, m_i, I_i) J_i plus
+  // the armature.
   const auto& links = spec.links;
   const int root = spec.root == RootType::kSliderX ? 1 : 3;
   const int n = root + static_cast<int>(links.size()) - 1;
@@ -69,8 +78,38 @@ std::vector<double> InverseWeights(const ModelSpec& spec) {
     const Eigen::Vector3d inertia(cylinder + caps, cylinder + caps, transverse);
     mass += jac[i].transpose() * inertia.asDiagonal() * jac[i];
   }
-  const Eigen::VectorXd diagonal = mass.inverse().diagonal();
-  return std::vector<double>(diagonal.data(), diagonal.data() + n);
+  return {std::move(jac), mass.inverse()};
+}
+
+}  // namespace
+
+double Softness::Impedance(double r) const {
+  if (dmin == dmax || width <= 0) return (dmin + dmax) / 2;
+  const double x = std::abs(r) / width;
+  if (x >= 1) return dmax;
+  double y = x;
+  if (power != 1) {
+    y = x <= midpoint ? std::pow(x, power) / std::pow(midpoint, power - 1)
+                      : 1 - std::pow(1 - x, power) / std::pow(1 - midpoint, power - 1);
+  }
+  return dmin + y * (dmax - dmin);
+}
+
+std::vector<double> InverseWeights(const ModelSpec& spec) {
+  const Eigen::VectorXd diagonal = InertiaAtQpos0(spec).inverse_mass.diagonal();
+  return std::vector<double>(diagonal.data(), diagonal.data() + diagonal.size());
+}
+
+std::vector<double> BodyInverseWeights(const ModelSpec& spec) {
+  // MuJoCo averages the diagonal of J M^-1 J^T over the three world axes; the planar models
+  // never move along y, so that row adds 0 to the sum and still counts in the mean.
+  const Qpos0Inertia q = InertiaAtQpos0(spec);
+  std::vector<double> out;
+  for (const Eigen::MatrixXd& j : q.jac) {
+    const Eigen::Matrix3d a = j * q.inverse_mass * j.transpose();
+    out.push_back((a(0, 0) + a(1, 1)) / 3);
+  }
+  return out;
 }
 
 Vec2 Rotate(double pitch, Vec2 v) {

@@ -54,17 +54,23 @@ struct LinkSpec {
 LinkSpec LegLink(const char* name, Vec2 from, Vec2 to, double radius, int parent, Vec2 anchor,
                  double lower, double upper, double friction, double damping, double armature);
 
-/// MuJoCo's soft-constraint parameters of the joint limits: solreflimit = (timeconst, 1),
-/// solimplimit = (dmin, dmax, width). The constrained acceleration of a violated limit is
-/// (1 - d) a0 + d a_ref with a_ref = -B v - K d r, K = 1 / (dmax^2 tc^2), B = 2 / (dmax tc), d
-/// rising from dmin to dmax over the first `width` of violation. The ODE backend maps them onto
-/// its stops (plugins/envs/ode_support/planar_model.h says how).
-struct LimitSoftness {
+/// MuJoCo's soft-constraint parameters of a joint limit or a contact: solref = (timeconst, 1),
+/// solimp = (dmin, dmax, width, midpoint, power). The constrained acceleration of a violated
+/// constraint is (1 - d) a0 + d a_ref with a_ref = -B v - K d r (r the violation, v its rate),
+/// K = 1 / (dmax^2 tc^2), B = 2 / (dmax tc), and the impedance d rising from dmin to dmax over
+/// the first `width` of violation. The ODE backend maps them onto its stops and contact rows
+/// (plugins/envs/ode_support/planar_model.h says how).
+struct Softness {
   double timeconst = 0.02;
-  double dmax = 0.95;
-  double dmin = 0.9;
-  double width = 0.001;
+  double dmin = 0.9, dmax = 0.95, width = 0.001;
+  double midpoint = 0.5, power = 2;  ///< the shape of the rise (MuJoCo's defaults)
+  /// d at a violation r (m or rad; its sign is ignored), MuJoCo's solimp curve: two power arcs
+  /// that meet at `midpoint` of the width.
+  double Impedance(double r) const;
+  double Stiffness() const { return 1 / (dmax * dmax * timeconst * timeconst); }  ///< K
+  double Damping() const { return 2 / (dmax * timeconst); }                       ///< B
 };
+using LimitSoftness = Softness;
 
 /// The contacts: which geoms touch, their friction and softness. MuJoCo reads solref, solimp,
 /// margin and the condims; the ODE backend derives its contact softness from the same numbers
@@ -78,16 +84,7 @@ struct ContactSpec {
   /// condim of the robot's geoms: 3 (friction) or 1 (frictionless). A contact with the floor
   /// (condim 3) takes the larger, so only contacts between links can be frictionless.
   int link_condim = 3;
-  double timeconst = 0.02;                        ///< solref = (timeconst, dampratio 1).
-  double dmin = 0.9, dmax = 0.95, width = 0.001;  ///< solimp.
-  /// The ODE port's contact softness: each contact point's normal row is a spring of this
-  /// stiffness (N/m) and damping (N s/m) (ODE's soft ERP and CFM, set from them), calibrated so
-  /// the robot rests as deep and rebounds as high as on MuJoCo (the fidelity suite); MuJoCo
-  /// ignores them.
-  double ode_stiffness = 1e5, ode_damping = 800;
-  /// The ODE port's friction softness: a contact point slides at F / this (m/s per N of
-  /// friction) below the friction limit (ODE's force-dependent slip); 0: friction holds hard.
-  double ode_friction_damping = 0;
+  Softness softness;  ///< solref and solimp of every contact
 };
 
 /// MuJoCo's global options the Gymnasium models set (the rest are MuJoCo's defaults: Newton
@@ -124,6 +121,11 @@ inline Vec2 Centre(const LinkSpec& l) { return {(l.from.x + l.to.x) / 2, (l.from
 /// per generalized coordinate: what MuJoCo calls dof_invweight0 for slide and hinge joints, and
 /// the scale its joint limits' softness refers to.
 std::vector<double> InverseWeights(const ModelSpec& spec);
+
+/// Each link's translational inverse weight at qpos0, one entry per link: the mean over the
+/// three world axes of the diagonal of J M^-1 J^T at the link's centre of mass, what MuJoCo
+/// calls body_invweight0[2 i] and the scale its contact softness refers to.
+std::vector<double> BodyInverseWeights(const ModelSpec& spec);
 
 /// The hinge name of link i (> 0): its `joint`, or "<name>_joint".
 std::string JointName(const LinkSpec& link);

@@ -109,11 +109,9 @@ ModelSpec HopperModel() {
   c.self_collision = true;
   c.margin = 0.001;
   c.link_condim = 1;
-  c.timeconst = 0.02;
-  c.dmin = c.dmax = 0.8;
-  c.width = 0.01;
-  c.ode_stiffness = 19500;  // matched: rests 3.9 mm into the floor, rebounds 0.16 of a drop
-  c.ode_damping = 560;
+  c.softness.timeconst = 0.02;
+  c.softness.dmin = c.softness.dmax = 0.8;
+  c.softness.width = 0.01;
   return m;
 }
 
@@ -136,8 +134,6 @@ ModelSpec Walker2dModel() {
   ContactSpec& c = m.contacts;
   c.floor_friction = 0.7;
   c.self_collision = false;
-  c.ode_stiffness = 45000;  // matched: rests 2.2 mm into the floor, rebounds 0.17-0.18
-  c.ode_damping = 980;
   return m;
 }
 

@@ -121,6 +121,8 @@ TEST(Walker2d, FirstStepIsAFreeFall) {
   env->Step(Eigen::VectorXd::Zero(6), r);
   const Q q = Get(*env);
   EXPECT_NEAR(q.pos[1], 1.25 - 0.5 * kG * kDt * kDt, 2e-4);
+  // MuJoCo: RK4 is exact for a constant force; ODE: 2 semi-implicit Euler steps of 2 kH fall
+  // (1 + 2) g (2 kH)^2.
   EXPECT_NEAR(q.pos[1], 1.25 - (kMujoco ? 8 : 12) * kG * kH * kH, 1e-9);
   for (int i = 2; i < 9; ++i) EXPECT_NEAR(q.pos[i], 0, 1e-9) << i;
   EXPECT_NEAR(r.reward, 1.0, 1e-9);
@@ -144,7 +146,7 @@ TEST(Walker2d, StandsOnTheFloorWithMujocosPenetration) {
 
 // The light feet hit their +-45 deg stops at up to about 30 rad/s; MuJoCo's soft limit
 // (B = 105 /s), and the ODE stops matched to it, let such an impact in by about v / B.
-// Measured: worst ODE 0.42 rad, MuJoCo 0.51 rad (a foot); mean ODE 0.0169, MuJoCo 0.0165 rad.
+// Measured: worst ODE 0.43 rad, MuJoCo 0.51 rad (a foot); mean ODE 0.0122, MuJoCo 0.0165 rad.
 TEST(Walker2d, JointsStayWithinTheirLimitsUnderRandomActions) {
   auto env = Make({{"terminate_when_unhealthy", "false"}, {"max_episode_steps", "300"}});
   Eigen::VectorXd obs, action;
