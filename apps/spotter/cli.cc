@@ -7,6 +7,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "spotter/format.h"
+
 namespace spotter::cli {
 
 ThresholdChoice ParseThresholds(const std::vector<std::string>& texts) {
@@ -46,6 +48,19 @@ std::string WithInterval(const Estimate& e, int digits, bool show) {
   if (!show || std::isnan(e.value)) return "–";
   return TableNumber(e.value, digits) + " [" + TableNumber(e.low, digits) + ", " +
          TableNumber(e.high, digits) + "]";
+}
+
+std::string RatioWithInterval(const Estimate& e, bool show) {
+  if (!show) return "–";
+  auto number = [](double v) {
+    return std::isnan(v) ? std::string("undefined") : TableNumber(v, 2);
+  };
+  std::string text = number(e.value) + " [" + number(e.low) + ", " + number(e.high) + "]";
+  if (e.undefined > 0) {
+    text += " (baseline not reached in " + FormatDouble(std::round(1000 * e.undefined) / 10) +
+            "% of resamples)";
+  }
+  return text;
 }
 
 void AddCommonOptions(po::options_description& desc, CommonOptions& common) {

@@ -60,6 +60,10 @@ ThresholdChoice ParseThresholds(const std::vector<std::string>& texts);
 std::string TableNumber(double v, int digits);
 /// "VALUE [LOW, HIGH]" with TableNumber, or "–" when not `show` or NaN.
 std::string WithInterval(const Estimate& e, int digits, bool show);
+/// A ratio "VALUE [LOW, HIGH]" with two decimals, "undefined" for an undefined value or bound,
+/// and, when some resamples were undefined, "(baseline not reached in X% of resamples)"; "–"
+/// when not `show`.
+std::string RatioWithInterval(const Estimate& e, bool show);
 
 int RunList(const std::vector<std::string>& args);
 int RunDescribe(const std::vector<std::string>& args);

@@ -68,7 +68,7 @@ void PrintMedians(const Experiment& x, int width) {
                 << " seeds reached it; median wall " << Round(Median(walls), 100) << " s, "
                 << Round(Median(rates), 1) << " env steps/s)";
       if (g->has_ratio) {
-        std::cout << "  " << column::kRatio.heading << " " << WithInterval(g->ratio, 2, true);
+        std::cout << "  " << column::kRatio.heading << " " << RatioWithInterval(g->ratio, true);
       }
       if (!g->baseline) std::cout << "  " << g->verdict;
       std::cout << '\n';

@@ -81,9 +81,9 @@ void WriteCsv(const Experiment& x, const fs::path& out) {
     csv << CsvText(g.env) << ',' << CsvText(g.label) << ',' << g.id << ',' << (g.baseline ? 1 : 0)
         << ',' << g.runs.size() << ',' << g.incomplete << ',' << g.reached << ','
         << (th ? CsvNum(*th) : "") << ',' << e3(g.steps, th.has_value()) << ','
-        << e3(g.ratio, g.has_ratio) << ',' << CsvText(g.verdict) << ',' << e3(g.auc, true) << ','
-        << e3(g.final_return, true) << ',' << e3(g.early, !g.baseline) << ','
-        << e3(g.late, !g.baseline) << '\n';
+        << e3(g.ratio, g.has_ratio) << ',' << (g.has_ratio ? CsvNum(g.ratio.undefined) : "") << ','
+        << CsvText(g.verdict) << ',' << e3(g.auc, true) << ',' << e3(g.final_return, true) << ','
+        << e3(g.early, !g.baseline) << ',' << e3(g.late, !g.baseline) << '\n';
   }
   WriteFileAtomic(out / "report.csv", csv.str());
 }
@@ -229,8 +229,10 @@ std::string MarkdownIntro(const Experiment& x, const std::vector<std::string>& d
         "(deterministic, without boundary) whose mean return reaches the threshold; a run that "
         "never does counts as infinitely slow, so a median or bound that falls on such runs "
         "reads \"not reached\". Ratio: median steps to threshold of the setting over that of "
-        "the no-boundary baseline (seeds resampled independently); verdict \"faster\" when the "
-        "whole interval is below 1, \"slower\" when above 1. AUC: area under the evaluation "
+        "the no-boundary baseline (seeds resampled independently); a resample whose baseline "
+        "median is not reached has no ratio, and a bound that falls on such resamples reads "
+        "\"undefined\", with their share; verdict \"faster\" when the whole interval is "
+        "below 1, \"slower\" when above 1. AUC: area under the evaluation "
         "curve divided by its step span (a mean return over training). Contacts: mean per "
         "episode over the episodes that end in the first and in the last 10% of the training "
         "steps. Definitions: docs/sweeps.md.\n";
@@ -254,7 +256,7 @@ std::string MarkdownTable(const Experiment& x, const std::string& env) {
        << (g->incomplete ? " (+" + std::to_string(g->incomplete) + " not complete)" : "") << " | "
        << g->reached << "/" << g->runs.size() << " | "
        << WithInterval(g->steps, 0, th.has_value() && any) << " | "
-       << (g->baseline ? "baseline" : WithInterval(g->ratio, 2, g->has_ratio)) << " | "
+       << (g->baseline ? "baseline" : RatioWithInterval(g->ratio, g->has_ratio)) << " | "
        << (g->baseline ? "" : g->verdict) << " | " << WithInterval(g->auc, 1, any) << " | "
        << WithInterval(g->final_return, 1, any) << " | "
        << WithInterval(g->early, 2, !g->baseline && any) << " | "

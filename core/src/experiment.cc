@@ -163,7 +163,9 @@ std::string Verdict(const SettingGroup& g, const SettingGroup& b) {
            std::to_string(b.runs.size()) + "; a verdict needs " +
            std::to_string(kMinSeedsForVerdict) + " each)";
   }
-  if (g.ratio.high < 1.0) return "faster";
+  // An undefined bound (NaN: resamples whose baseline never got there) compares false, so an
+  // interval with one is never wholly below or above 1.
+  if (g.ratio.high < 1.0 && !std::isnan(g.ratio.low)) return "faster";
   if (g.ratio.low > 1.0) return "slower";
   return "no clear difference";
 }
@@ -409,6 +411,7 @@ std::vector<std::string> ReportCsvHeader() {
   };
   interval(column::kSteps.csv, column::kSteps.csv);
   interval(column::kRatio.csv, "ratio");
+  h.push_back(column::kRatioUndefined.csv);
   h.push_back(column::kVerdict.csv);
   for (const Column& c : {column::kAuc, column::kFinal, column::kEarly, column::kLate}) {
     interval(c.csv, c.csv);

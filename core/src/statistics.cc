@@ -35,13 +35,18 @@ void Resample(const std::vector<double>& from, std::mt19937_64& rng, std::vector
   for (auto& x : to) x = from[rng() % from.size()];
 }
 
+/// The 2.5% and 97.5% points of `stats`; undefined (NaN) entries sort below every number, so a
+/// bound that falls on one is undefined, and their share is Estimate::undefined.
 Estimate Percentiles(double value, std::vector<double> stats) {
-  std::sort(stats.begin(), stats.end());
+  const auto numbers =
+      std::partition(stats.begin(), stats.end(), [](double x) { return std::isnan(x); });
+  std::sort(numbers, stats.end());
   const std::size_t b = stats.size();
   const std::size_t lo = static_cast<std::size_t>(std::floor(0.025 * static_cast<double>(b)));
   std::size_t hi = static_cast<std::size_t>(std::ceil(0.975 * static_cast<double>(b)));
   hi = hi == 0 ? 0 : hi - 1;
-  return Estimate{value, stats[std::min(lo, b - 1)], stats[std::min(hi, b - 1)]};
+  const double undefined = static_cast<double>(numbers - stats.begin()) / static_cast<double>(b);
+  return Estimate{value, stats[std::min(lo, b - 1)], stats[std::min(hi, b - 1)], undefined};
 }
 
 }  // namespace
@@ -108,8 +113,8 @@ Estimate BootstrapMedian(const std::vector<double>& values, std::uint64_t seed, 
 }
 
 double Ratio(double a, double b) {
-  if (std::isinf(a) && std::isinf(b)) return 1.0;
-  if (std::isinf(b)) return 0.0;
+  // A baseline that never got there has no number of steps to divide by.
+  if (std::isinf(b)) return kNaN;
   if (std::isinf(a)) return std::numeric_limits<double>::infinity();
   return a / b;
 }

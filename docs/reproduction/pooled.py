@@ -33,15 +33,19 @@ def median(v):
     return v[n // 2] if n % 2 else (v[n // 2 - 1] + v[n // 2]) / 2
 
 def ratio(a, b):
-    if math.isinf(a) and math.isinf(b): return 1.0
-    if math.isinf(b): return 0.0
+    # As spotter report: no ratio (None) when the baseline's median is not reached.
+    if math.isinf(b): return None
     return math.inf if math.isinf(a) else a / b
 
 rng = random.Random(1)
 def boot_ratio(a, b, n=10000):
-    stats = sorted(ratio(median(rng.choices(a, k=len(a))), median(rng.choices(b, k=len(b))))
-                   for _ in range(n))
+    # Undefined resamples sort below every ratio, as in spotter report.
+    stats = sorted((ratio(median(rng.choices(a, k=len(a))), median(rng.choices(b, k=len(b))))
+                    for _ in range(n)), key=lambda r: (r is not None, r or 0))
     return ratio(median(a), median(b)), stats[int(0.025 * n)], stats[math.ceil(0.975 * n) - 1]
+
+def show(r):
+    return "undefined" if r is None else f"{r:.2f}"
 
 base = runs["no boundary"]
 print(f"no boundary: median {median(base):.0f} over {len(base)} runs")
@@ -49,4 +53,4 @@ for panel, (_, pooled) in sorted(panels.items(), key=lambda kv: kv[1][0]):
     r, lo, hi = boot_ratio(pooled, base)
     reached = sum(1 for x in pooled if not math.isinf(x))
     print(f"{panel}, non-zero penalties pooled: {reached}/{len(pooled)} reached, "
-          f"median {median(pooled):.0f}, ratio {r:.2f} [{lo:.2f}, {hi:.2f}]")
+          f"median {median(pooled):.0f}, ratio {show(r)} [{show(lo)}, {show(hi)}]")

@@ -59,10 +59,12 @@ TEST(Compare, RatioToTheBaselineOfTheSameTraining) {
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr("settings differ in: boundary"));
   EXPECT_THAT(o.out, HasSubstr("  no boundary "));
-  // Random never reaches 475: both not reached, the ratio inf/inf = 1.
+  // Random never reaches 475: neither the ring nor its baseline, so there is no ratio (not 1):
+  // every resample's baseline median is not reached.
   EXPECT_THAT(o.out, HasSubstr("cartpole: threshold 475 (the env's reward_threshold in "
                                "summary.json)"));
-  EXPECT_THAT(o.out, HasSubstr("ratio to no boundary 1.00 [1.00, 1.00]  baseline not reached"));
+  EXPECT_THAT(o.out, HasSubstr("ratio to no boundary undefined [undefined, undefined] (baseline "
+                               "not reached in 100% of resamples)  baseline not reached"));
 }
 
 TEST(Compare, ThresholdReplacesTheEnvs) {

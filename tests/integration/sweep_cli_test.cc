@@ -23,6 +23,7 @@ namespace {
 
 using namespace spotter::testing;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using json = nlohmann::json;
 
 fs::path Fresh(const std::string& name) {
@@ -485,14 +486,14 @@ TEST(Report, HandComputedNumbersOnSyntheticRuns) {
   EXPECT_EQ(csv[0],
             "env,setting,setting_id,baseline,seeds,incomplete,reached,threshold,"
             "steps_to_threshold,steps_to_threshold_low,steps_to_threshold_high,"
-            "ratio_to_baseline,ratio_low,ratio_high,verdict,auc,auc_low,auc_high,"
+            "ratio_to_baseline,ratio_low,ratio_high,ratio_undefined,verdict,auc,auc_low,auc_high,"
             "final_return,final_return_low,final_return_high,contacts_early,contacts_early_low,"
             "contacts_early_high,contacts_late,contacts_late_low,contacts_late_high");
   // AUC of the baseline: seed 1 (200*1000+400*1000+500*1000)/3000 = 366.67, seed 2 (200+350+440)
   // *1000/3000 = 330; median 348.33. Final: 500 and 480, median 490.
   EXPECT_EQ(
       csv[1],
-      "\"cartpole\",\"no boundary\",base,1,2,0,2,475,3500,3000,4000,,,,\"\",348.33333333333337,"
+      "\"cartpole\",\"no boundary\",base,1,2,0,2,475,3500,3000,4000,,,,,\"\",348.33333333333337,"
       "330,366.6666666666667,490,480,500,,,,,,");
   // Ring 10: steps 1000 and 2000 -> 1500 [1000, 2000]; ratio 1500/3500 = 0.42857..., its interval
   // from the four corner ratios: 1000/4000 = 0.25 to 2000/3000 = 0.667 (below 1, but two seeds
@@ -500,12 +501,12 @@ TEST(Report, HandComputedNumbersOnSyntheticRuns) {
   // 2: 6; median 4.5 [3, 6]. Late (> 3600): 1 and 0.
   EXPECT_THAT(csv[2], ::testing::StartsWith("\"cartpole\",\"ring-angle limit=10\",10,0,2,0,2,475,"
                                             "1500,1000,2000,0.42857142857142855,0.25,"
-                                            "0.6666666666666666,\"too few seeds (2 and 2; a "
+                                            "0.6666666666666666,0,\"too few seeds (2 and 2; a "
                                             "verdict needs 3 each)\","));
   EXPECT_THAT(csv[2], ::testing::EndsWith(",4.5,3,6,0.5,0,1"));
   // Ring 6 never reaches: not reached, counted, not dropped; the unfinished seed is listed.
   EXPECT_THAT(csv[3], ::testing::StartsWith("\"cartpole\",\"ring-angle limit=6\",6,0,2,1,0,475,"
-                                            "inf,inf,inf,inf,inf,inf,\"not reached\","));
+                                            "inf,inf,inf,inf,inf,inf,0,\"not reached\","));
   const std::string md = Slurp(out / "report.md");
   EXPECT_THAT(md, HasSubstr("| ring-angle limit=6 | 2 (+1 not complete) | 0/2 | not reached "
                             "[not reached, not reached] |"));
@@ -517,8 +518,18 @@ TEST(Report, HandComputedNumbersOnSyntheticRuns) {
   const auto o2 = Spotter("report '" + a.string() + "' '" + b.string() + "' --out '" +
                           (dir / "out2").string() + "' --threshold cartpole=490");
   ASSERT_EQ(o2.code, 0) << o2.err;
-  EXPECT_THAT(SplitLines(Slurp(dir / "out2" / "report.csv"))[1],
-              HasSubstr(",2,0,1,490,inf,3000,inf,"));
+  const auto csv2 = SplitLines(Slurp(dir / "out2" / "report.csv"));
+  ASSERT_EQ(csv2.size(), 4u);
+  EXPECT_THAT(csv2[1], HasSubstr(",2,0,1,490,inf,3000,inf,"));
+  // The baseline's median is then not reached, and so is it in a resample unless both draws
+  // are seed 1 (p 1/4): ring 10 (2000 and 2000) has no ratio, nor a low bound (about 75% of
+  // the resamples have none; they are not a ratio of 0), and a high bound of 2000/3000.
+  EXPECT_THAT(csv2[2], HasSubstr(",2000,2000,2000,,,0.6666666666666666,0.7"));
+  EXPECT_THAT(csv2[2], HasSubstr("\"baseline not reached\""));
+  const std::string md2 = Slurp(dir / "out2" / "report.md");
+  EXPECT_THAT(md2, HasSubstr("| undefined [undefined, 0.67] (baseline not reached in 7"));
+  EXPECT_THAT(md2, HasSubstr("% of resamples) | baseline not reached |"));
+  EXPECT_THAT(md2, Not(HasSubstr("[0.00, 0.67]")));
 }
 
 TEST(Sweep, TwoMpiRanksSplitTheGrid) {
@@ -570,8 +581,9 @@ TEST(Report, ARunWithoutEvaluationIsNotCompleteAndNonFiniteReturnsReachNothing) 
   const auto csv = SplitLines(Slurp(out / "report.csv"));
   ASSERT_EQ(csv.size(), 2u);
   // seeds 2, incomplete 1, reached 2, steps median 2000 [2000, 2000]; final 490 [480, 500].
-  EXPECT_THAT(csv[1], ::testing::StartsWith(
-                          "\"cartpole\",\"no boundary\",base,1,2,1,2,475,2000,2000,2000,,,,\"\","));
+  EXPECT_THAT(csv[1],
+              ::testing::StartsWith(
+                  "\"cartpole\",\"no boundary\",base,1,2,1,2,475,2000,2000,2000,,,,,\"\","));
   EXPECT_THAT(csv[1], HasSubstr(",490,480,500,"));
   EXPECT_THAT(o.out, HasSubstr("2 complete runs, 1 not complete"));
   const fs::path seed1 = dir / "cartpole" / "base-s1", seed3 = dir / "cartpole" / "base-s3";

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace {
 
@@ -53,8 +54,10 @@ TEST(Statistics, BootstrapIntervalsByHand) {
   EXPECT_EQ(r.low, 0.5);
   EXPECT_EQ(r.high, 0.5);
   EXPECT_EQ(Ratio(kInf, 1000), kInf);
-  EXPECT_EQ(Ratio(1000, kInf), 0);
-  EXPECT_EQ(Ratio(kInf, kInf), 1);
+  // A baseline that never reached the threshold gives no ratio, whatever the setting did.
+  EXPECT_TRUE(std::isnan(Ratio(1000, kInf)));
+  EXPECT_TRUE(std::isnan(Ratio(kInf, kInf)));
+  EXPECT_EQ(r.undefined, 0);
   const Estimate none = BootstrapMedian({}, 1);
   EXPECT_TRUE(std::isnan(none.value));
 }
@@ -108,6 +111,26 @@ TEST(Statistics, ANonFiniteReturnNeverReachesAThreshold) {
   EXPECT_EQ(*m.steps_to_threshold, 3000);
   EXPECT_FALSE(ComputeRunMetrics({Eval(1000, inf)}, {}, 4000, 475).steps_to_threshold);
   EXPECT_FALSE(ComputeRunMetrics({Eval(1000, inf)}, {}, 4000, inf).steps_to_threshold);
+}
+
+TEST(Statistics, ARatioWhoseBaselineIsNotReachedIsUndefinedNotZero) {
+  // Baseline seeds 2000 and never: a resample's median is 2000 only when both draws are the
+  // 2000 seed (p 1/4), so about 75% of the resamples have no ratio. They sort below every
+  // number: the low bound is undefined, the high bound is 1000/2000.
+  const Estimate r = BootstrapRatio({1000, 1000, 1000}, {2000, kInf}, 5);
+  EXPECT_TRUE(std::isnan(r.value));  // the baseline's median is not reached
+  EXPECT_TRUE(std::isnan(r.low));
+  EXPECT_EQ(r.high, 0.5);
+  EXPECT_NEAR(r.undefined, 0.75, 0.02);
+  // A few undefined resamples (under 2.5%) leave both bounds numbers; their share is kept.
+  std::vector<double> base(9, 2000.0);
+  base.push_back(kInf);  // the median is not reached only if 5 of 10 draws are this seed
+  const Estimate few = BootstrapRatio({1000, 1000, 1000}, base, 6);
+  EXPECT_EQ(few.value, 0.5);
+  EXPECT_EQ(few.low, 0.5);
+  EXPECT_EQ(few.high, 0.5);
+  EXPECT_GT(few.undefined, 0);
+  EXPECT_LT(few.undefined, 0.025);
 }
 
 }  // namespace

@@ -145,6 +145,8 @@ inline constexpr Column kSeeds{"seeds", "seeds"};
 inline constexpr Column kReached{"reached", "reached"};
 inline constexpr Column kSteps{"steps_to_threshold", "steps to threshold"};
 inline constexpr Column kRatio{"ratio_to_baseline", "ratio to no boundary"};
+/// The share of the ratio's resamples whose baseline median was not reached (no ratio).
+inline constexpr Column kRatioUndefined{"ratio_undefined", "baseline not reached in resamples"};
 inline constexpr Column kVerdict{"verdict", "verdict"};
 inline constexpr Column kAuc{"auc", "AUC"};
 inline constexpr Column kFinal{"final_return", "final eval return"};
@@ -154,7 +156,7 @@ inline constexpr Column kLate{"contacts_late", "contacts/episode, last 10%"};
 
 /// report.csv's header: env, setting, setting_id, baseline, seeds, incomplete, reached,
 /// threshold, then each estimate as VALUE,VALUE_low,VALUE_high (the ratio's as ratio_low and
-/// ratio_high), verdict after the ratio.
+/// ratio_high, then ratio_undefined), verdict after the ratio.
 SPOTTER_API std::vector<std::string> ReportCsvHeader();
 
 }  // namespace spotter

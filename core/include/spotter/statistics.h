@@ -34,17 +34,23 @@ SPOTTER_API RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
 /// (even n) or more than half (odd n) are +inf. NaN entries are left out; NaN for none.
 SPOTTER_API double Median(std::vector<double> values);
 
-/// A point estimate and a 95% percentile bootstrap interval.
+/// A point estimate and a 95% percentile bootstrap interval. A value or bound may be undefined
+/// (NaN): a ratio whose baseline did not reach the threshold.
 struct Estimate {
   double value = 0, low = 0, high = 0;
+  /// The share of resamples whose statistic is undefined. They sort below every number, so the
+  /// low bound is undefined once more than 2.5% are, the high bound once 97.5% are.
+  double undefined = 0;
 };
 inline constexpr int kBootstrapResamples = 10000;
 /// Median of `values` with the percentile interval of the medians of `resamples` resamples
 /// (with replacement, same size), drawn from mt19937_64 seeded with `seed`.
 SPOTTER_API Estimate BootstrapMedian(const std::vector<double>& values, std::uint64_t seed,
                                      int resamples = kBootstrapResamples);
-/// median(a) / median(b), with a and b resampled independently; x/inf = 0 for finite x,
-/// inf/x = inf for finite x, inf/inf = 1.
+/// median(a) / median(b), with a and b resampled independently; inf/x = inf for finite x, and
+/// x/inf is undefined (NaN) for any x: a baseline that never reached the threshold gives no
+/// ratio (neither 0 nor 1). A resample whose baseline median is not reached counts in
+/// Estimate::undefined.
 SPOTTER_API Estimate BootstrapRatio(const std::vector<double>& a, const std::vector<double>& b,
                                     std::uint64_t seed, int resamples = kBootstrapResamples);
 /// The ratio rule above for one pair.
