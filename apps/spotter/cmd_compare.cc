@@ -1,7 +1,8 @@
 // spotter compare RUN... [--threshold [ENV=]VALUE]... [--mixed]: a table of finished runs,
 // grouped by setting (everything in config.json but the seed, threads and files), labelled by
 // the parameters that differ between the groups, with each group's median steps to the
-// threshold and its ratio to the group without boundary. The quick look; sweeps get a full
+// threshold, its ratio to the group without boundary, and its falls (terminated training
+// episodes) to the threshold and over the run. The quick look; sweeps get a full
 // report. The numbers come from the experiment library (spotter/experiment.h), as the report's.
 #include <algorithm>
 #include <cmath>
@@ -33,8 +34,9 @@ void PrintDiffering(const Experiment& x) {
 void PrintRuns(const Experiment& x, int width) {
   std::cout << std::left << std::setw(width) << column::kSetting.heading << std::setw(6) << "seed"
             << std::setw(20) << column::kSteps.heading << std::setw(19) << column::kFinal.heading
-            << std::setw(10) << "wall s" << std::setw(14) << "env steps/s" << column::kEarly.heading
-            << '\n';
+            << std::setw(10) << "wall s" << std::setw(14) << "env steps/s" << std::setw(30)
+            << column::kEarly.heading << std::setw(20) << column::kFallsToThreshold.heading
+            << column::kFalls.heading << '\n';
   for (const SettingGroup& g : x.groups) {
     for (std::size_t k = 0; k < g.runs.size(); ++k) {
       const ExperimentRun& r = *g.runs[k];
@@ -44,7 +46,9 @@ void PrintRuns(const Experiment& x, int width) {
                 << (m.steps_to_threshold ? FormatDouble(*m.steps_to_threshold) : "not reached")
                 << std::setw(19) << TableNumber(m.final_return, 1) << std::setw(10)
                 << Round(r.summary.wall_seconds, 100) << std::setw(14)
-                << Round(r.summary.steps_per_second, 1) << TableNumber(m.contacts_early, 2) << '\n';
+                << Round(r.summary.steps_per_second, 1) << std::setw(30)
+                << TableNumber(m.contacts_early, 2) << std::setw(20)
+                << TableNumber(m.falls_to_threshold, 0) << TableNumber(m.falls, 0) << '\n';
     }
   }
 }
@@ -71,7 +75,9 @@ void PrintMedians(const Experiment& x, int width) {
         std::cout << "  " << column::kRatio.heading << " " << RatioWithInterval(g->ratio, true);
       }
       if (!g->baseline) std::cout << "  " << g->verdict;
-      std::cout << '\n';
+      std::cout << "\n  " << std::setw(width) << "" << column::kFallsToThreshold.heading << " "
+                << WithInterval(g->falls_to_threshold, 1, true) << ", " << column::kFalls.heading
+                << " " << WithInterval(g->falls, 1, true) << '\n';
     }
   }
 }

@@ -3,10 +3,11 @@
 // Merges the runs of sweep folders (from any number of shards and machines) and writes, per env
 // and setting, medians over seeds with 95% bootstrap intervals of steps-to-threshold on the
 // unguarded evaluation, area under the evaluation curve, final evaluation return, contacts per
-// episode early and late in training, and the ratio of steps-to-threshold to the no-boundary
-// baseline: report.md, report.csv, and PNG learning curves per env drawn with gnuplot. The
-// numbers come from the experiment library (spotter/experiment.h); this file prints them. The
-// definitions are in docs/sweeps.md.
+// episode early and late in training, falls (terminated training episodes) to the threshold
+// and over the run, and the ratio of steps-to-threshold to the no-boundary baseline: report.md,
+// report.csv, and PNG learning curves per env drawn with gnuplot. The numbers come from the
+// experiment library (spotter/experiment.h); this file prints them. The definitions are in
+// docs/sweeps.md.
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -83,7 +84,8 @@ void WriteCsv(const Experiment& x, const fs::path& out) {
         << (th ? CsvNum(*th) : "") << ',' << e3(g.steps, th.has_value()) << ','
         << e3(g.ratio, g.has_ratio) << ',' << (g.has_ratio ? CsvNum(g.ratio.undefined) : "") << ','
         << CsvText(g.verdict) << ',' << e3(g.auc, true) << ',' << e3(g.final_return, true) << ','
-        << e3(g.early, !g.baseline) << ',' << e3(g.late, !g.baseline) << '\n';
+        << e3(g.early, !g.baseline) << ',' << e3(g.late, !g.baseline) << ','
+        << e3(g.falls_to_threshold, th.has_value()) << ',' << e3(g.falls, true) << '\n';
   }
   WriteFileAtomic(out / "report.csv", csv.str());
 }
@@ -235,7 +237,9 @@ std::string MarkdownIntro(const Experiment& x, const std::vector<std::string>& d
         "below 1, \"slower\" when above 1. AUC: area under the evaluation "
         "curve divided by its step span (a mean return over training). Contacts: mean per "
         "episode over the episodes that end in the first and in the last 10% of the training "
-        "steps. Definitions: docs/sweeps.md.\n";
+        "steps. Falls: training episodes that ended terminated (not merely truncated), up to "
+        "the steps to threshold (\"not reached\" for a run that never gets there) and over the "
+        "whole run. Definitions: docs/sweeps.md.\n";
   return md.str();
 }
 
@@ -246,10 +250,11 @@ std::string MarkdownTable(const Experiment& x, const std::string& env) {
      << ").\n\n|";
   for (const Column& c :
        {column::kSetting, column::kSeeds, column::kReached, column::kSteps, column::kRatio,
-        column::kVerdict, column::kAuc, column::kFinal, column::kEarly, column::kLate}) {
+        column::kVerdict, column::kAuc, column::kFinal, column::kEarly, column::kLate,
+        column::kFallsToThreshold, column::kFalls}) {
     md << ' ' << c.heading << " |";
   }
-  md << "\n|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SettingGroup* g : x.GroupsOf(env)) {
     const bool any = !g->runs.empty();
     md << "| " << g->label << " | " << g->runs.size()
@@ -260,7 +265,9 @@ std::string MarkdownTable(const Experiment& x, const std::string& env) {
        << (g->baseline ? "" : g->verdict) << " | " << WithInterval(g->auc, 1, any) << " | "
        << WithInterval(g->final_return, 1, any) << " | "
        << WithInterval(g->early, 2, !g->baseline && any) << " | "
-       << WithInterval(g->late, 2, !g->baseline && any) << " |\n";
+       << WithInterval(g->late, 2, !g->baseline && any) << " | "
+       << WithInterval(g->falls_to_threshold, 1, th.has_value() && any) << " | "
+       << WithInterval(g->falls, 1, any) << " |\n";
   }
   return md.str();
 }

@@ -117,7 +117,7 @@ Threshold ThresholdOf(const Experiment& x, const std::string& env, const Thresho
 }
 
 void ComputeStatistics(SettingGroup& g, std::optional<double> threshold) {
-  std::vector<double> steps, auc, fin, early, late;
+  std::vector<double> steps, auc, fin, early, late, falls_to, falls;
   for (const auto* r : g.runs) {
     const auto m = ComputeRunMetrics(r->eval, r->episodes, static_cast<double>(r->summary.steps),
                                      threshold.value_or(kInf));
@@ -128,6 +128,8 @@ void ComputeStatistics(SettingGroup& g, std::optional<double> threshold) {
     fin.push_back(m.final_return);
     early.push_back(m.contacts_early);
     late.push_back(m.contacts_late);
+    falls_to.push_back(m.falls_to_threshold);
+    falls.push_back(m.falls);
   }
   auto seed_of = [&](const char* what) { return Fnv1a64(g.env + "/" + g.id + "/" + what); };
   g.steps = BootstrapMedian(steps, seed_of("steps"));
@@ -135,6 +137,8 @@ void ComputeStatistics(SettingGroup& g, std::optional<double> threshold) {
   g.final_return = BootstrapMedian(fin, seed_of("final"));
   g.early = BootstrapMedian(early, seed_of("early"));
   g.late = BootstrapMedian(late, seed_of("late"));
+  g.falls_to_threshold = BootstrapMedian(falls_to, seed_of("falls_to_threshold"));
+  g.falls = BootstrapMedian(falls, seed_of("falls"));
 }
 
 /// The no-boundary group of the same env and training; else, if allowed, the env's only one.
@@ -413,7 +417,8 @@ std::vector<std::string> ReportCsvHeader() {
   interval(column::kRatio.csv, "ratio");
   h.push_back(column::kRatioUndefined.csv);
   h.push_back(column::kVerdict.csv);
-  for (const Column& c : {column::kAuc, column::kFinal, column::kEarly, column::kLate}) {
+  for (const Column& c : {column::kAuc, column::kFinal, column::kEarly, column::kLate,
+                          column::kFallsToThreshold, column::kFalls}) {
     interval(c.csv, c.csv);
   }
   return h;

@@ -49,6 +49,42 @@ Estimate Percentiles(double value, std::vector<double> stats) {
   return Estimate{value, stats[std::min(lo, b - 1)], stats[std::min(hi, b - 1)], undefined};
 }
 
+/// Mean contacts per episode over the episodes that end in the first and the last 10% of the
+/// steps; the first (last) episode's when none ends in a window.
+void Contacts(const std::vector<EpisodeRow>& episodes, double total_steps, RunMetrics& m) {
+  double early = 0, late = 0;
+  int n_early = 0, n_late = 0;
+  for (const auto& e : episodes) {
+    const double step = static_cast<double>(e.step);
+    const double contacts = static_cast<double>(e.totals.contacts);
+    if (step <= 0.1 * total_steps) {
+      early += contacts;
+      ++n_early;
+    }
+    if (step > 0.9 * total_steps) {
+      late += contacts;
+      ++n_late;
+    }
+  }
+  m.contacts_early =
+      n_early > 0 ? early / n_early : static_cast<double>(episodes.front().totals.contacts);
+  m.contacts_late =
+      n_late > 0 ? late / n_late : static_cast<double>(episodes.back().totals.contacts);
+}
+
+/// Terminated training episodes, over the run and up to the steps to threshold.
+void Falls(const std::vector<EpisodeRow>& episodes, RunMetrics& m) {
+  int total = 0, before = 0;
+  for (const auto& e : episodes) {
+    if (!e.totals.terminated) continue;
+    ++total;
+    if (m.steps_to_threshold && static_cast<double>(e.step) <= *m.steps_to_threshold) ++before;
+  }
+  m.falls = static_cast<double>(total);
+  m.falls_to_threshold =
+      m.steps_to_threshold ? static_cast<double>(before) : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
@@ -67,26 +103,8 @@ RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
     m.final_return = eval.back().mean_return;
     m.auc = Auc(eval);
   }
-  if (!episodes.empty()) {
-    double early = 0, late = 0;
-    int n_early = 0, n_late = 0;
-    for (const auto& e : episodes) {
-      const double step = static_cast<double>(e.step);
-      const double contacts = static_cast<double>(e.totals.contacts);
-      if (step <= 0.1 * total_steps) {
-        early += contacts;
-        ++n_early;
-      }
-      if (step > 0.9 * total_steps) {
-        late += contacts;
-        ++n_late;
-      }
-    }
-    m.contacts_early =
-        n_early > 0 ? early / n_early : static_cast<double>(episodes.front().totals.contacts);
-    m.contacts_late =
-        n_late > 0 ? late / n_late : static_cast<double>(episodes.back().totals.contacts);
-  }
+  if (!episodes.empty()) Contacts(episodes, total_steps, m);
+  Falls(episodes, m);
   return m;
 }
 

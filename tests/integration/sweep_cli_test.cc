@@ -488,13 +488,17 @@ TEST(Report, HandComputedNumbersOnSyntheticRuns) {
             "steps_to_threshold,steps_to_threshold_low,steps_to_threshold_high,"
             "ratio_to_baseline,ratio_low,ratio_high,ratio_undefined,verdict,auc,auc_low,auc_high,"
             "final_return,final_return_low,final_return_high,contacts_early,contacts_early_low,"
-            "contacts_early_high,contacts_late,contacts_late_low,contacts_late_high");
+            "contacts_early_high,contacts_late,contacts_late_low,contacts_late_high,"
+            "falls_to_threshold,falls_to_threshold_low,falls_to_threshold_high,falls,falls_low,"
+            "falls_high");
   // AUC of the baseline: seed 1 (200*1000+400*1000+500*1000)/3000 = 366.67, seed 2 (200+350+440)
-  // *1000/3000 = 330; median 348.33. Final: 500 and 480, median 490.
+  // *1000/3000 = 330; median 348.33. Final: 500 and 480, median 490. Falls (every synthetic
+  // episode is terminated): seed 1 falls at 100 before its 3000, seed 2 at 100 and 4000 by its
+  // 4000: 1.5 [1, 2]; over the run 2 each.
   EXPECT_EQ(
       csv[1],
       "\"cartpole\",\"no boundary\",base,1,2,0,2,475,3500,3000,4000,,,,,\"\",348.33333333333337,"
-      "330,366.6666666666667,490,480,500,,,,,,");
+      "330,366.6666666666667,490,480,500,,,,,,,1.5,1,2,2,2,2");
   // Ring 10: steps 1000 and 2000 -> 1500 [1000, 2000]; ratio 1500/3500 = 0.42857..., its interval
   // from the four corner ratios: 1000/4000 = 0.25 to 2000/3000 = 0.667 (below 1, but two seeds
   // are too few for a verdict). Contacts early: seed 1 episodes ending <= 400: (4+2)/2 = 3; seed
@@ -503,11 +507,16 @@ TEST(Report, HandComputedNumbersOnSyntheticRuns) {
                                             "1500,1000,2000,0.42857142857142855,0.25,"
                                             "0.6666666666666666,0,\"too few seeds (2 and 2; a "
                                             "verdict needs 3 each)\","));
-  EXPECT_THAT(csv[2], ::testing::EndsWith(",4.5,3,6,0.5,0,1"));
+  // Falls: seed 1 at 100 and 300 by its 1000 (3 in all), seed 2 at 200 by its 2000 (2 in all).
+  EXPECT_THAT(csv[2], ::testing::EndsWith(",4.5,3,6,0.5,0,1,1.5,1,2,2.5,2,3"));
   // Ring 6 never reaches: not reached, counted, not dropped; the unfinished seed is listed.
   EXPECT_THAT(csv[3], ::testing::StartsWith("\"cartpole\",\"ring-angle limit=6\",6,0,2,1,0,475,"
                                             "inf,inf,inf,inf,inf,inf,0,\"not reached\","));
+  // Ring 6 never reaches it: its falls to the threshold are not reached, its 2 falls counted.
+  EXPECT_THAT(csv[3], ::testing::EndsWith(",inf,inf,inf,2,2,2"));
   const std::string md = Slurp(out / "report.md");
+  EXPECT_THAT(md, HasSubstr("| falls to threshold | falls, whole run |"));
+  EXPECT_THAT(md, HasSubstr("| 1.5 [1.0, 2.0] | 2.0 [2.0, 2.0] |\n"));
   EXPECT_THAT(md, HasSubstr("| ring-angle limit=6 | 2 (+1 not complete) | 0/2 | not reached "
                             "[not reached, not reached] |"));
   EXPECT_THAT(md, HasSubstr("| ring-angle limit=10 | 2 | 2/2 | 1500 [1000, 2000] | 0.43 [0.25, "

@@ -102,6 +102,33 @@ TEST(Statistics, RunMetricsByHand) {
   EXPECT_TRUE(std::isnan(empty.contacts_early));
 }
 
+EpisodeRow Ended(std::int64_t step, bool terminated, bool truncated) {
+  EpisodeRow r;
+  r.step = step;
+  r.totals.terminated = terminated;
+  r.totals.truncated = truncated;
+  return r;
+}
+
+TEST(Statistics, FallsAreTerminatedEpisodesUpToTheThreshold) {
+  // Threshold 475 first reached at 3000. Falls: the terminated episodes (also one terminated at
+  // its time limit), not those only truncated.
+  const std::vector<EvalRow> eval = {Eval(1000, 100), Eval(3000, 500), Eval(4000, 500)};
+  const std::vector<EpisodeRow> episodes = {Ended(500, true, false),  Ended(1200, false, true),
+                                            Ended(2000, true, true),  Ended(3000, true, false),
+                                            Ended(3500, true, false), Ended(3900, false, true)};
+  const RunMetrics m = ComputeRunMetrics(eval, episodes, 4000, 475);
+  EXPECT_EQ(m.falls_to_threshold, 3);  // 500, 2000, and 3000 (the step of the evaluation)
+  EXPECT_EQ(m.falls, 4);
+  // Never reached: the falls to it are as unbounded as the steps; the run's falls are counted.
+  const RunMetrics never = ComputeRunMetrics(eval, episodes, 4000, 501);
+  EXPECT_EQ(never.falls_to_threshold, kInf);
+  EXPECT_EQ(never.falls, 4);
+  const RunMetrics none = ComputeRunMetrics(eval, {}, 4000, 475);
+  EXPECT_EQ(none.falls_to_threshold, 0);
+  EXPECT_EQ(none.falls, 0);
+}
+
 TEST(Statistics, ANonFiniteReturnNeverReachesAThreshold) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -80,6 +80,7 @@ struct SettingGroup {
   // ---- Statistics over the complete runs.
   std::vector<RunMetrics> metrics;                 ///< Per run, in the order of `runs`.
   Estimate steps, auc, final_return, early, late;  ///< Medians with bootstrap intervals.
+  Estimate falls_to_threshold, falls;              ///< The same, of the falls (RunMetrics).
   int reached = 0;                                 ///< Runs that reached the threshold.
   int baseline_group = -1;  ///< Index of its no-boundary baseline in Experiment::groups.
   Estimate ratio;           ///< Steps to threshold over the baseline's.
@@ -152,6 +153,8 @@ inline constexpr Column kAuc{"auc", "AUC"};
 inline constexpr Column kFinal{"final_return", "final eval return"};
 inline constexpr Column kEarly{"contacts_early", "contacts/episode, first 10%"};
 inline constexpr Column kLate{"contacts_late", "contacts/episode, last 10%"};
+inline constexpr Column kFallsToThreshold{"falls_to_threshold", "falls to threshold"};
+inline constexpr Column kFalls{"falls", "falls, whole run"};
 }  // namespace column
 
 /// report.csv's header: env, setting, setting_id, baseline, seeds, incomplete, reached,

@@ -23,9 +23,13 @@ struct RunMetrics {
   double final_return = 0;    ///< The last eval row's mean return.
   double contacts_early = 0;  ///< Mean contacts per episode, episodes ending in the first 10%.
   double contacts_late = 0;   ///< The same for episodes ending in the last 10% of the steps.
+  /// Falls: training episodes that ended terminated (not those only truncated), up to and
+  /// including the step of steps_to_threshold; +inf when the threshold is never reached.
+  double falls_to_threshold = 0;
+  double falls = 0;  ///< Falls over the whole run.
 };
-/// The metrics of one run of `total_steps` steps; NaN where a table is empty. Contacts: if no
-/// episode ends in a window, the first (last) episode's.
+/// The metrics of one run of `total_steps` steps; NaN where a table is empty (falls: 0 for no
+/// episode). Contacts: if no episode ends in a window, the first (last) episode's.
 SPOTTER_API RunMetrics ComputeRunMetrics(const std::vector<EvalRow>& eval,
                                          const std::vector<EpisodeRow>& episodes,
                                          double total_steps, double threshold);
