@@ -10,6 +10,7 @@ add_library(spotter_core SHARED
   src/run_config.cc
   src/run_folder.cc
   src/run_episode.cc
+  src/schedule.cc
   src/space.cc
   src/statistics.cc
   src/sweep_grid.cc

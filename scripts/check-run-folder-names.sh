@@ -13,9 +13,9 @@ else
   files=$(git ls-files 'core/*.cc' 'core/*.h' 'apps/*.cc' 'apps/*.h' 2>/dev/null ||
     find core apps -name '*.cc' -o -name '*.h')
 fi
-names='"(config|summary|settings|trainer)\.json"|"(episodes|eval|updates)\.csv"|"DONE"|'
+names='"(config|summary|settings|trainer)\.json"|"(episodes|eval|updates|schedule)\.csv"|"DONE"|'
 names+='"\.lock"|"(train|attempts)\.log"|"run\.yaml"|"checkpoints"|"env_"|'
-names+='Checkpoint\("(latest|final)"|"step,(episode|mean_return|update)'
+names+='Checkpoint\("(latest|final)"|"step,(episode|mean_return|update|key)'
 thresholds='DefaultThreshold|\{"(cartpole|hopper|walker2d|pendulum)", *-?[0-9]'
 bad=0
 for f in $files; do

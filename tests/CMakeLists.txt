@@ -7,7 +7,8 @@ add_executable(unit_tests
   unit/registry_test.cc
   unit/space_test.cc
   unit/statistics_test.cc
-  unit/experiment_test.cc)
+  unit/experiment_test.cc
+  unit/schedule_test.cc)
 target_link_libraries(unit_tests PRIVATE spotter_core spotter_warnings GTest::gtest_main
                       GTest::gmock)
 target_compile_definitions(unit_tests PRIVATE SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")
@@ -82,6 +83,14 @@ target_compile_definitions(train_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotte
                            SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(train_tests spotter)
 gtest_discover_tests(train_tests TEST_PREFIX "train." DISCOVERY_MODE PRE_TEST)
+
+# Schedules of boundary and intervention parameters, and the boundary's off condition.
+add_executable(schedule_tests integration/schedule_test.cc)
+target_link_libraries(schedule_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(schedule_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
+add_dependencies(schedule_tests spotter)
+gtest_discover_tests(schedule_tests TEST_PREFIX "schedule." DISCOVERY_MODE PRE_TEST)
 
 # Faults: SIGKILL at every checkpoint write, a full disk, damaged files, a crashing plugin.
 add_executable(fault_tests integration/fault_test.cc)

@@ -1,6 +1,7 @@
 // spotter train --env E --agent A [--boundary B] [--intervention I[,I...]] [--set P.K=V]...
 //               [--config FILE.yaml] --steps N [--seed S] [--out DIR] [--eval-every N]
 //               [--eval-episodes N] [--threads N] [--checkpoint-every N] [--resume DIR]
+//               [--schedule KEY=[step:]VALUE@STEP,...]... [--boundary-off-when eval>=VALUE]
 // spotter eval [--run] DIR [--episodes N] [--env NAME] [--set env.KEY=VALUE ...]
 //
 // A YAML config holds the same keys as the command line (the grammar and the defaults are
@@ -30,7 +31,7 @@ struct TrainOptions {
   CommonOptions common;
   std::map<std::string, std::string> scalars;  // the single-valued train keys given
   std::string intervention, config_file, resume;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, schedules;
   std::int64_t stop_at_step = 0;
   bool allow_changed_plugins = false;
 };
@@ -58,11 +59,18 @@ po::options_description TrainDescription(TrainOptions& o) {
        "episodes per evaluation (default " + std::to_string(d.eval_episodes) + ")");
   text("threads", "CPU threads for the agent (default " + std::to_string(d.threads) + ")");
   text("checkpoint-every", "env steps between checkpoints (default 0: at each evaluation)");
+  text("boundary-off-when",
+       "eval>=VALUE or eval>VALUE: take the boundary off after the first evaluation (without "
+       "boundary) whose mean return meets it");
   desc.add_options()("intervention", po::value(&o.intervention),
                      "interventions on contact, in order (I[,I...]); default: the boundary's own")(
       "set", po::value(&o.sets)->composing(),
       "PREFIX.KEY=VALUE with PREFIX env, agent, boundary or intervention[.NAME] (repeatable)")(
-      "config", po::value(&o.config_file), "YAML file with the same keys; the command line wins")(
+      "schedule", po::value(&o.schedules)->composing(),
+      "KEY=[step:]VALUE@STEP,... for a numeric boundary.KEY or intervention[.NAME].KEY: linear "
+      "in env steps between the points, constant after the last (step: holds each value until "
+      "the next point) (repeatable)")("config", po::value(&o.config_file),
+                                      "YAML file with the same keys; the command line wins")(
       "resume", po::value(&o.resume), "continue the run in this folder from its latest checkpoint")(
       "allow-changed-plugins", po::bool_switch(&o.allow_changed_plugins),
       "with --resume: go on although a plugin's file changed since the run began")(
@@ -82,6 +90,16 @@ TrainSpec CommandLineSpec(const TrainOptions& o, const po::variables_map& vm) {
   for (const auto& text : o.sets) {
     const auto eq = text.find('=');
     spec.sets[text.substr(0, eq)] = NormalizeValue(text.substr(eq + 1));
+  }
+  for (const auto& text : o.schedules) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--schedule '" + text +
+                       "' is not KEY=[step:]VALUE@STEP,...; e.g. --schedule "
+                       "boundary.limit=6@0,12@50000");
+    }
+    const std::string key = text.substr(0, eq);
+    spec.schedules[key] = ParseSchedule(key, text.substr(eq + 1), "--schedule").Text();
   }
   for (const char* key : {"env", "agent", "steps"}) {
     if (!spec.scalars.count(key)) {
@@ -110,25 +128,27 @@ std::unique_ptr<Trainer> NewRun(const Registry& registry, const TrainOptions& o,
 std::unique_ptr<Trainer> ResumeRun(Registry& registry, const TrainOptions& o) {
   // Resuming: the run folder's config.json decides; only --steps may extend the plan.
   for (const char* key : {"env", "agent", "boundary", "seed", "out", "eval-every", "eval-episodes",
-                          "threads", "checkpoint-every"}) {
+                          "threads", "checkpoint-every", "boundary-off-when"}) {
     if (o.scalars.count(key)) {
       throw UsageError(std::string("--resume takes its configuration from the run folder; --") +
                        key + " is not allowed with it (only --steps, to change the plan)");
     }
   }
-  if (!o.intervention.empty() || !o.sets.empty() || !o.config_file.empty()) {
+  if (!o.intervention.empty() || !o.sets.empty() || !o.config_file.empty() ||
+      !o.schedules.empty()) {
     throw UsageError(std::string("--resume takes its configuration from the run folder; --") +
                      (!o.sets.empty()          ? "set"
                       : !o.config_file.empty() ? "config"
+                      : !o.schedules.empty()   ? "schedule"
                                                : "intervention") +
                      " is not allowed with it (only --steps, to change the plan)");
   }
   LoadRecordedPlugins(registry, o.resume);
   std::optional<std::int64_t> steps;
   if (o.scalars.count("steps")) {
-    steps =
-        ToRunConfig({{{"env", "-"}, {"agent", "-"}, {"steps", o.scalars.at("steps")}}, {}, {}}, "")
-            .steps;
+    steps = ToRunConfig(
+                {{{"env", "-"}, {"agent", "-"}, {"steps", o.scalars.at("steps")}}, {}, {}, {}}, "")
+                .steps;
   }
   return Trainer::Resume(registry, o.resume, steps, o.allow_changed_plugins);
 }

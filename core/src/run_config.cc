@@ -14,9 +14,12 @@
 #include "spotter/guard_factory.h"
 #include "spotter/io.h"
 #include "spotter/registry.h"
+#include "spotter/schedule.h"
 
 namespace spotter {
 namespace {
+
+constexpr const char* kBoundaryOffWhen = "boundary-off-when";
 
 bool StartsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
@@ -42,7 +45,7 @@ std::string Scalar(const YAML::Node& node, const std::string& who) {
 }
 
 std::string AllowedKeys(bool allow_sweep) {
-  std::string text = "env, agent, boundary, intervention, set";
+  std::string text = "env, agent, boundary, intervention, set, schedule";
   for (const auto& k : TrainScalarKeys()) {
     const bool sweep_names_it = k == "seed" || k == "out";
     if (k != "env" && k != "agent" && k != "boundary" && !(allow_sweep && sweep_names_it)) {
@@ -89,6 +92,18 @@ void ReadSets(TrainSpec& spec, const YAML::Node& node, const std::string& who) {
   }
 }
 
+/// `schedule:` maps PREFIX.KEY to a schedule's text.
+void ReadSchedules(TrainSpec& spec, const YAML::Node& node, const std::string& who) {
+  if (!node.IsMap()) {
+    throw ParamError(who + " must map PREFIX.KEY to schedules (boundary.limit: 6@0,12@50000)");
+  }
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (spec.schedules.count(key)) throw ParamError(who + ": '" + key + "' is given twice");
+    spec.schedules[key] = ParseSchedule(key, Scalar(kv.second, who + "." + key), who).Text();
+  }
+}
+
 /// One top-level key of a train file.
 void ReadTopLevel(TrainSpec& spec, const std::string& raw, const YAML::Node& value,
                   const std::string& where, bool allow_sweep) {
@@ -107,6 +122,10 @@ void ReadTopLevel(TrainSpec& spec, const std::string& raw, const YAML::Node& val
     ReadInterventions(spec, value, who);
   } else if (key == "set") {
     ReadSets(spec, value, who);
+  } else if (key == "schedule") {
+    ReadSchedules(spec, value, who);
+  } else if (key == kBoundaryOffWhen) {
+    spec.scalars[key] = ParseOffCondition(Scalar(value, who), who).Text();
   } else if (IsScalarKey(key)) {
     ApplyToSpec(spec, key, Scalar(value, who));
   } else {
@@ -160,14 +179,18 @@ void RequireAtMost(std::int64_t value, std::int64_t most, const char* key) {
 
 const std::vector<std::string>& TrainScalarKeys() {
   static const std::vector<std::string> kKeys = {
-      "env",           "agent",   "boundary",         "steps", "seed", "eval-every",
-      "eval-episodes", "threads", "checkpoint-every", "out"};
+      "env",           "agent",   "boundary",         "steps", "seed",          "eval-every",
+      "eval-episodes", "threads", "checkpoint-every", "out",   kBoundaryOffWhen};
   return kKeys;
 }
 
 const std::vector<std::string>& SettingPrefixes() {
   static const std::vector<std::string> kPrefixes = {"env", "agent", "boundary", "intervention"};
   return kPrefixes;
+}
+
+bool IsScheduleKey(const std::string& key) {
+  return StartsWith(key, kScheduleKeyPrefix) && IsSettingKey(key.substr(9));
 }
 
 bool IsSettingKey(const std::string& key) {
@@ -218,6 +241,7 @@ void CheckThreads(int threads, unsigned cores) {
 
 void Validate(const Registry& registry, const RunConfig& config) {
   CheckNumbers(config);
+  CheckSchedules(registry, config);
   const PluginEntry& env = registry.Find(PluginKind::kEnv, config.env.name);
   const ParamValues env_values = registry.Resolve(env, config.env.settings);
   registry.Resolve(registry.Find(PluginKind::kAgent, config.agent.name), config.agent.settings);
@@ -242,7 +266,10 @@ std::string NormalizeValue(const std::string& text) {
 
 void ApplyToSpec(TrainSpec& spec, const std::string& key, const std::string& value) {
   if (key == "boundary" && value == "none") {
+    // Every schedule and the off condition belong to the boundary.
     spec.scalars.erase("boundary");
+    spec.scalars.erase(kBoundaryOffWhen);
+    spec.schedules.clear();
     spec.interventions.clear();
     for (auto it = spec.sets.begin(); it != spec.sets.end();) {
       const bool guard_key =
@@ -251,6 +278,11 @@ void ApplyToSpec(TrainSpec& spec, const std::string& key, const std::string& val
     }
   } else if (key == "intervention") {
     spec.interventions = SplitList(value);
+  } else if (IsScheduleKey(key)) {
+    const std::string target = key.substr(9);
+    spec.schedules[target] = ParseSchedule(target, value, "schedule").Text();
+  } else if (key == kBoundaryOffWhen) {
+    spec.scalars[key] = ParseOffCondition(value, std::string("--") + kBoundaryOffWhen).Text();
   } else if (IsScalarKey(key)) {
     spec.scalars[key] = NormalizeValue(value);
   } else {
@@ -295,6 +327,11 @@ std::string TrainSpecYaml(const TrainSpec& spec) {
     for (const auto& [k, v] : spec.sets) out << YAML::Key << k << YAML::Value << v;
     out << YAML::EndMap;
   }
+  if (!spec.schedules.empty()) {
+    out << YAML::Key << "schedule" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : spec.schedules) out << YAML::Key << k << YAML::Value << v;
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
@@ -325,6 +362,12 @@ RunConfig ToRunConfig(const TrainSpec& spec, const std::string& where_name) {
   number("threads", c.threads);
   number("checkpoint-every", c.checkpoint_every);
   for (const auto& [key, value] : spec.sets) ApplySetting(c, key, value, where);
+  for (const auto& [key, text] : spec.schedules) {
+    c.schedules.push_back(ParseSchedule(key, text, where + "schedule"));
+  }
+  if (const auto* off = get(kBoundaryOffWhen)) {
+    c.boundary_off_when = ParseOffCondition(*off, where + kBoundaryOffWhen);
+  }
   if (c.interventions.size() > 0 && !c.boundary) {
     throw ParamError(where + "interventions are given without a boundary");
   }

@@ -20,6 +20,7 @@
 #include "spotter/format.h"
 #include "spotter/io.h"
 #include "spotter/plugin.h"
+#include "spotter/schedule.h"
 #include "spotter/statistics.h"
 
 #ifndef SPOTTER_GIT_COMMIT
@@ -37,6 +38,7 @@ constexpr const char* kSummary = "summary.json";
 constexpr const char* kEpisodes = "episodes.csv";
 constexpr const char* kEval = "eval.csv";
 constexpr const char* kUpdates = "updates.csv";
+constexpr const char* kSchedule = "schedule.csv";
 constexpr const char* kCheckpoints = "checkpoints";
 constexpr const char* kTrainerState = "trainer.json";
 constexpr const char* kTrainerSum = "trainer.json.fnv";
@@ -53,6 +55,7 @@ constexpr const char* kEpisodesHeader =
     "truncated";
 constexpr const char* kEvalHeader = "step,mean_return,std_return,episodes,mean_length";
 constexpr const char* kUpdatesHeader = "step,update,name,value";
+constexpr const char* kScheduleHeader = "step,key,value";
 
 json ReadJson(const fs::path& file) {
   std::ifstream in(file);
@@ -134,6 +137,11 @@ json RecordJson(const RunRecord& r) {
   j["checkpoint_every"] = r.checkpoint_every;
   j["num_envs"] = r.num_envs;
   j["plugin_files"] = r.plugin_files;
+  if (!r.schedules.empty()) {
+    j["schedules"] = json::object();
+    for (const auto& [key, text] : r.schedules) j["schedules"][key] = text;
+  }
+  if (r.boundary_off_when) j["boundary_off_when"] = *r.boundary_off_when;
   j["provenance"] = {{"commit", r.provenance.commit},
                      {"cpu", r.provenance.cpu},
                      {"cpu_isa", r.provenance.cpu_isa}};
@@ -156,6 +164,12 @@ RunRecord RecordFromJson(const json& j) {
   r.checkpoint_every = j.at("checkpoint_every");
   r.num_envs = j.value("num_envs", 1);
   r.plugin_files = j.value("plugin_files", std::vector<std::string>{});
+  if (j.contains("schedules")) {
+    for (const auto& [key, text] : j.at("schedules").items()) {
+      r.schedules.emplace_back(key, text.get<std::string>());
+    }
+  }
+  r.boundary_off_when = ReadOptional<std::string>(j, "boundary_off_when");
   if (j.contains("provenance")) {
     const json& p = j.at("provenance");
     r.provenance = {p.value("commit", ""), p.value("cpu", ""), p.value("cpu_isa", "")};
@@ -265,7 +279,9 @@ void CheckStateFields(const CheckpointState& s, const fs::path& file) {
   if (s.next_eval < 0) bad = "next_eval is negative";
   if (s.next_checkpoint < 0) bad = "next_checkpoint is negative";
   if (s.episodes < 0 || s.updates < 0) bad = "a count is negative";
-  if (s.episode_rows < 0 || s.eval_rows < 0 || s.update_rows < 0) bad = "a row count is negative";
+  if (s.episode_rows < 0 || s.eval_rows < 0 || s.update_rows < 0 || s.schedule_rows < 0) {
+    bad = "a row count is negative";
+  }
   for (const auto& t : s.running) {
     if (t.length < 0 || !std::isfinite(t.task_return) || !std::isfinite(t.training_return)) {
       bad = "a running episode has a negative length or a non-finite return";
@@ -314,6 +330,12 @@ RunConfig RunRecord::ToRunConfig() const {
   c.threads = threads;
   c.checkpoint_every = checkpoint_every;
   for (const auto& f : plugin_files) c.plugin_files.emplace_back(f);
+  for (const auto& [key, text] : schedules) {
+    c.schedules.push_back(ParseSchedule(key, text, "config.json: schedule"));
+  }
+  if (boundary_off_when) {
+    c.boundary_off_when = ParseOffCondition(*boundary_off_when, "config.json: boundary_off_when");
+  }
   return c;
 }
 
@@ -343,6 +365,8 @@ std::map<std::string, std::string> RunRecord::Setting() const {
   s["eval_episodes"] = std::to_string(eval_episodes);
   s["checkpoint_every"] = std::to_string(checkpoint_every);
   s["num_envs"] = std::to_string(num_envs);
+  for (const auto& [key, text] : schedules) s[key + "@schedule"] = text;
+  if (boundary_off_when) s["boundary:off_when"] = *boundary_off_when;
   return s;
 }
 
@@ -481,6 +505,24 @@ std::vector<EpisodeRow> RunFolder::ReadEpisodes() const {
   return rows;
 }
 
+std::vector<ScheduleRow> RunFolder::ReadSchedule() const {
+  std::vector<ScheduleRow> rows;
+  if (!fs::exists(dir_ / kSchedule)) return rows;
+  std::ifstream in(dir_ / kSchedule);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const auto cells = Cells(line);
+    if (cells.size() != 3) {
+      throw Error("'" + (dir_ / kSchedule).string() + "': a row has " +
+                  std::to_string(cells.size()) + " cells; expected 3");
+    }
+    rows.push_back(
+        {static_cast<std::int64_t>(Number(cells[0], dir_ / kSchedule)), cells[1], cells[2]});
+  }
+  return rows;
+}
+
 std::vector<EvalRow> RunFolder::ReadEval() const {
   std::vector<EvalRow> rows;
   for (const auto& n : ReadNumbers(dir_ / kEval, 5)) {
@@ -589,6 +631,10 @@ std::string RunFolder::Format(const EvalRow& r) {
   return row;
 }
 
+std::string RunFolder::Format(const ScheduleRow& r) {
+  return std::to_string(r.step) + "," + r.key + "," + r.value;
+}
+
 std::string RunFolder::Format(const UpdateRow& r) {
   std::string row = std::to_string(r.step) + "," + std::to_string(r.update) + "," + r.name + ",";
   AppendDouble(row, r.value);
@@ -602,11 +648,19 @@ void RunFolder::WriteTables(const Tables& t) const {
   FaultPoint();
   WriteRows(dir_ / kUpdates, kUpdatesHeader, t.updates);
   FaultPoint();
+  if (!t.has_schedule) return;
+  WriteRows(dir_ / kSchedule, kScheduleHeader, t.schedule);
+  FaultPoint();
 }
 
-RunFolder::Tables RunFolder::ReadTables(const CheckpointState& s) const {
-  return {ReadRows(dir_ / kEpisodes, s.episode_rows), ReadRows(dir_ / kEval, s.eval_rows),
-          ReadRows(dir_ / kUpdates, s.update_rows)};
+RunFolder::Tables RunFolder::ReadTables(const CheckpointState& s, bool has_schedule) const {
+  Tables t{ReadRows(dir_ / kEpisodes, s.episode_rows),
+           ReadRows(dir_ / kEval, s.eval_rows),
+           ReadRows(dir_ / kUpdates, s.update_rows),
+           {},
+           has_schedule};
+  if (has_schedule) t.schedule = ReadRows(dir_ / kSchedule, s.schedule_rows);
+  return t;
 }
 
 fs::path RunFolder::BeginCheckpoint(const std::string& name) const {
@@ -646,6 +700,11 @@ void RunFolder::WriteState(const fs::path& checkpoint, const CheckpointState& s)
   j["eval_pending"] = s.eval_pending;
   j["eval_returns"] = s.eval_returns;
   j["eval_length_sum"] = s.eval_length_sum;
+  if (s.schedule_rows > 0 || !s.scheduled.empty() || s.boundary_off) {
+    j["schedule_rows"] = s.schedule_rows;
+    j["scheduled"] = s.scheduled;
+    j["boundary_off"] = s.boundary_off;
+  }
   const std::string text = j.dump(1) + "\n";
   WriteFileAtomic(checkpoint / kTrainerState, text);
   FaultPoint();
@@ -680,6 +739,9 @@ CheckpointState RunFolder::ReadState(const fs::path& checkpoint) {
     s.eval_pending = j.value("eval_pending", false);
     s.eval_returns = j.value("eval_returns", std::vector<double>{});
     s.eval_length_sum = j.value("eval_length_sum", 0.0);
+    s.schedule_rows = j.value("schedule_rows", std::int64_t{0});
+    s.scheduled = j.value("scheduled", std::vector<std::pair<std::string, double>>{});
+    s.boundary_off = j.value("boundary_off", false);
   } catch (const json::exception& e) {
     throw Error("'" + file.string() + "' is not a Spotter trainer state: " + e.what());
   }
@@ -790,7 +852,7 @@ std::optional<pid_t> RunFolder::LockHolder() const {
 }
 
 void RunFolder::RemoveRunFiles() const {
-  for (const char* f : {kCheckpoints, kSummary, kConfig, kEpisodes, kEval, kUpdates}) {
+  for (const char* f : {kCheckpoints, kSummary, kConfig, kEpisodes, kEval, kUpdates, kSchedule}) {
     fs::remove_all(dir_ / f);
   }
 }

@@ -23,7 +23,8 @@ using UsageError = ParamError;
 
 constexpr const char* kBlockKeysAllowed =
     "env, agent, boundary, intervention, steps, eval-every, eval-episodes, threads, "
-    "checkpoint-every, or PREFIX.KEY with PREFIX env, agent, boundary or intervention";
+    "checkpoint-every, boundary-off-when, PREFIX.KEY with PREFIX env, agent, boundary or "
+    "intervention, or schedule.PREFIX.KEY (a schedule of boundary.KEY or intervention.KEY)";
 
 std::string Dashed(std::string key) {
   for (char& c : key) c = c == '_' ? '-' : c;
@@ -97,6 +98,9 @@ std::string CanonicalText(const ResolvedConfig& config, std::optional<std::uint6
   j["intervention"] = interventions;
   j["set"] = nlohmann::json::object();
   for (const auto& [k, v] : config.sets) j["set"][k] = v;
+  // Only when there are schedules: a configuration without them keeps the text, and the name,
+  // it had before schedules existed.
+  for (const auto& [k, v] : config.schedules) j["schedule"][k] = v;
   if (seed) j["seed"] = std::to_string(*seed);
   return j.dump();
 }
@@ -230,7 +234,13 @@ Axis ReadAxis(const std::string& key, const YAML::Node& node, const std::string&
   }
   std::set<std::string> seen;
   for (auto& v : axis.values) {
-    if (key != "intervention" && !(key == "boundary" && v == "none")) v = NormalizeValue(v);
+    if (IsScheduleKey(key)) {
+      v = ParseSchedule(key.substr(9), v, kwho).Text();
+    } else if (key == "boundary-off-when") {
+      v = ParseOffCondition(v, kwho).Text();
+    } else if (key != "intervention" && !(key == "boundary" && v == "none")) {
+      v = NormalizeValue(v);
+    }
     if (!seen.insert(v).second) throw UsageError(kwho + " lists '" + v + "' twice");
   }
   return axis;
@@ -244,9 +254,9 @@ Block ReadBlock(const YAML::Node& block, const std::string& who) {
   for (const auto& item : block) {
     // Train keys may be written with '_' (eval_every); a PREFIX.KEY is a plugin's key as is.
     const std::string raw = item.first.as<std::string>();
-    const std::string key = IsSettingKey(raw) ? raw : Dashed(raw);
+    const std::string key = IsSettingKey(raw) || IsScheduleKey(raw) ? raw : Dashed(raw);
     const std::string kwho = who + ": '" + key + "'";
-    if (!IsScalarKey(key) && key != "intervention" && !IsSettingKey(key)) {
+    if (!IsScalarKey(key) && key != "intervention" && !IsSettingKey(key) && !IsScheduleKey(key)) {
       throw UsageError(who + ": key '" + raw + "' is not allowed; allowed: " + kBlockKeysAllowed);
     }
     Axis axis = ReadAxis(key, item.second, kwho);
@@ -257,7 +267,8 @@ Block ReadBlock(const YAML::Node& block, const std::string& who) {
     axes.push_back(std::move(axis));
   }
   for (const auto& a : axes) {
-    if (none && (StartsWith(a.key, "boundary.") || StartsWith(a.key, "intervention"))) {
+    if (none && (StartsWith(a.key, "boundary.") || StartsWith(a.key, "intervention") ||
+                 IsScheduleKey(a.key) || a.key == "boundary-off-when")) {
       throw UsageError(who + ": '" + a.key +
                        "' is set with 'boundary: none' (a run without boundary has no "
                        "boundary or intervention settings)");

@@ -20,6 +20,7 @@
 #include "spotter/registry.h"
 #include "spotter/run_episode.h"
 #include "spotter/run_folder.h"
+#include "spotter/schedule.h"
 
 namespace spotter {
 namespace fs = std::filesystem;
@@ -208,7 +209,11 @@ struct Trainer::Impl {
   const PluginEntry* agent_entry = nullptr;
   std::string env_who, agent_who;
   ParamValues env_values, agent_values;
-  std::unique_ptr<GuardFactory> guard_factory;
+  std::unique_ptr<GuardFactory> guard_factory;  // the configuration's: what config.json records
+  // The guards' plugins when a schedule or the off condition changed them (rebuilt, never
+  // reconfigured: a plugin's parameters are fixed for its life).
+  std::unique_ptr<GuardFactory> scheduled_guards;
+  std::int64_t schedule_quantum = -1;  // step / kScheduleEvery when the schedules were last read
 
   PluginPtr<Agent> agent;
   std::vector<PluginPtr<Env>> envs;
@@ -242,6 +247,14 @@ struct Trainer::Impl {
   void StepAll();
   void RecordEpisode(int i, std::int64_t end_step);
   void MaybeUpdate(bool update_due);
+  bool has_schedule() const { return !config.schedules.empty() || config.boundary_off_when; }
+  /// The scheduled values at this step: on a change, a schedule.csv row per changed key and
+  /// guards rebuilt with them.
+  void ApplySchedule();
+  /// After an evaluation of mean return `mean`: the boundary off if the condition is met.
+  void MaybeTakeBoundaryOff(double mean);
+  /// Guards with state.scheduled and state.boundary_off.
+  void RebuildGuards();
   /// Steps until done (false) or stopped (true).
   bool Loop(const std::atomic<int>* stop, std::int64_t stop_at_step,
             const std::function<double()>& wall, Progress& bar);
@@ -250,6 +263,7 @@ struct Trainer::Impl {
 void Trainer::Impl::Resolve() {
   // Every plugin and value, before anything runs.
   CheckNumbers(config);
+  CheckSchedules(*registry, config);
   env_entry = &registry->Find(PluginKind::kEnv, config.env.name);
   env_values = registry->Resolve(*env_entry, config.env.settings);
   agent_entry = &registry->Find(PluginKind::kAgent, config.agent.name);
@@ -273,6 +287,7 @@ void Trainer::Impl::Build() {
 
   // A boundary and its interventions per training env; never on the evaluation env.
   for (int i = 0; i < num_envs; ++i) guards.push_back(&guard_factory->Make(*envs[i], env_who));
+  tables.has_schedule = has_schedule();
   agent->Initialize({envs[0]->observation_space(), envs[0]->action_space(),
                      DeriveSeed(config.seed, kAgentSeedStream), config.steps, config.threads});
   state.running.assign(num_envs, EpisodeTotals{});
@@ -314,6 +329,9 @@ void Trainer::Impl::WriteConfig() const {
   r.threads = config.threads;
   r.checkpoint_every = config.checkpoint_every;
   r.num_envs = num_envs;
+  for (const auto& sc : config.schedules) r.schedules.emplace_back(sc.key, sc.Text());
+  if (config.boundary_off_when) r.boundary_off_when = config.boundary_off_when->Text();
+  r.format = has_schedule() ? kRunFormat : kRunFormatWithoutSchedules;
   for (const auto& f : config.plugin_files) r.plugin_files.push_back(f.string());
   r.provenance = CurrentProvenance();
   folder.WriteConfig(r);
@@ -337,7 +355,41 @@ bool Trainer::Impl::Evaluate(const std::atomic<int>* stop) {
   if (!state.steps_to_threshold && row.mean_return >= threshold) {
     state.steps_to_threshold = state.step;
   }
+  MaybeTakeBoundaryOff(row.mean_return);
   return true;
+}
+
+void Trainer::Impl::ApplySchedule() {
+  if (config.schedules.empty() || state.boundary_off) return;
+  // The values move only at multiples of kScheduleEvery: read them once per multiple.
+  if (state.step / kScheduleEvery == schedule_quantum) return;
+  schedule_quantum = state.step / kScheduleEvery;
+  const auto values = ScheduledValues(config, state.step);
+  if (values == state.scheduled) return;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (k < state.scheduled.size() && state.scheduled[k] == values[k]) continue;
+    tables.schedule.push_back(RunFolder::Format(
+        ScheduleRow{state.step, values[k].first, ScheduleValueText(values[k].second)}));
+  }
+  state.scheduled = values;
+  RebuildGuards();
+}
+
+void Trainer::Impl::MaybeTakeBoundaryOff(double mean) {
+  if (!config.boundary_off_when || state.boundary_off || !config.boundary_off_when->Met(mean)) {
+    return;
+  }
+  state.boundary_off = true;
+  tables.schedule.push_back(RunFolder::Format(ScheduleRow{state.step, "boundary", "off"}));
+  RebuildGuards();
+}
+
+void Trainer::Impl::RebuildGuards() {
+  const RunConfig c = WithSchedule(config, state.scheduled, state.boundary_off);
+  auto made = std::make_unique<GuardFactory>(*registry, c.boundary, c.interventions,
+                                             c.intervention_settings);
+  for (int i = 0; i < num_envs; ++i) guards[i] = &made->Make(*envs[i], env_who);
+  scheduled_guards = std::move(made);
 }
 
 void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
@@ -362,6 +414,7 @@ void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   s.episode_rows = static_cast<std::int64_t>(tables.episodes.size());
   s.eval_rows = static_cast<std::int64_t>(tables.eval.size());
   s.update_rows = static_cast<std::int64_t>(tables.updates.size());
+  s.schedule_rows = static_cast<std::int64_t>(tables.schedule.size());
   s.observations.clear();
   for (Eigen::Index c = 0; c < obs.cols(); ++c) {
     s.observations.emplace_back(obs.col(c).data(), obs.col(c).data() + obs.rows());
@@ -407,7 +460,8 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
                 std::to_string(config.eval_episodes));
   }
   state = s;
-  tables = folder.ReadTables(s);
+  tables = folder.ReadTables(s, has_schedule());
+  if (has_schedule()) RebuildGuards();
 }
 
 void Trainer::Impl::WriteSummary(double wall) const {
@@ -503,6 +557,7 @@ Trainer::Trainer(const Registry& registry, RunConfig config, fs::path out) : Tra
   }
   impl_->Build();
   impl_->ResetEnvs();
+  impl_->ApplySchedule();
   impl_->WriteConfig();
 }
 
@@ -559,7 +614,10 @@ bool Trainer::Impl::Loop(const std::atomic<int>* stop, std::int64_t stop_at_step
   // A run stopped during an evaluation resumes with that evaluation, before its next step.
   bool step_first = !st.eval_pending;
   while (!step_first || st.step < config.steps) {
-    if (step_first) StepAll();
+    if (step_first) {
+      ApplySchedule();
+      StepAll();
+    }
     step_first = true;
     // Evaluation, checkpoints, progress and stop requests.
     bool evaluated = false;

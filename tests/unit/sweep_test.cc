@@ -370,4 +370,17 @@ TEST(SweepLimits, ADuplicateKeyIsRefusedAtEveryLevel) {
               HasSubstr("'env.a' is given twice"));
 }
 
+TEST(SweepGrid, BadSchedulesInTheGridNameTheFileAndTheKey) {
+  const std::string head =
+      "env: cartpole\nagent: random\nsteps: 100\nsweep:\n  seeds: 1\n  grid:\n";
+  EXPECT_THAT(
+      ErrorOf(head + "    - boundary: ring-angle\n      schedule.boundary.limit: 6@5,7@1\n"),
+      HasSubstr("sweep file 'f.yaml': sweep.grid block 1: 'schedule.boundary.limit' "
+                "boundary.limit: the steps must increase"));
+  EXPECT_THAT(ErrorOf(head + "    - boundary: none\n      schedule.boundary.limit: 6@0\n"),
+              HasSubstr("is set with 'boundary: none'"));
+  EXPECT_THAT(ErrorOf(head + "    - boundary: ring-angle\n      boundary-off-when: eval=3\n"),
+              HasSubstr("'boundary-off-when' 'eval=3' is not a condition"));
+}
+
 }  // namespace

@@ -7,6 +7,8 @@
 //   intervention              a name, a comma list or a YAML list, in the order they apply
 //   set                       a mapping PREFIX.KEY: VALUE, or a list of PREFIX.KEY=VALUE
 //   steps, seed, out, eval-every, eval-episodes, threads, checkpoint-every
+//   schedule                  a mapping PREFIX.KEY: "[step:]VALUE@STEP,..." (schedule.h)
+//   boundary-off-when         eval>=VALUE or eval>VALUE
 //   description               a note, ignored
 // A sweep file adds a `sweep:` section (sweep_grid.h).
 #pragma once
@@ -20,6 +22,7 @@
 
 #include "spotter/export.h"
 #include "spotter/params.h"
+#include "spotter/schedule.h"
 
 namespace spotter {
 
@@ -42,6 +45,10 @@ struct RunConfig {
   int eval_episodes = 10;
   int threads = 1;
   std::int64_t checkpoint_every = 0;  ///< Env steps between checkpoints; 0: at each evaluation.
+  /// Boundary and intervention parameters that change with the env steps (schedule.h).
+  std::vector<Schedule> schedules;
+  /// Takes the boundary off after the first evaluation that meets it.
+  std::optional<OffCondition> boundary_off_when;
   /// Plugin files to load besides the default locations (those of a run made with
   /// --plugin-path). Not part of the numbers; recorded so that eval and resume find them.
   std::vector<std::filesystem::path> plugin_files;
@@ -76,7 +83,15 @@ struct TrainSpec {
   std::map<std::string, std::string> scalars;
   std::vector<std::string> interventions;
   std::map<std::string, std::string> sets;  ///< "PREFIX.KEY" -> value; PREFIX env, agent, ...
+  /// "boundary.KEY" -> "[step:]VALUE@STEP,..." (normalized); empty for most runs, and then
+  /// nowhere in a sweep's canonical text, so a run's id does not change.
+  std::map<std::string, std::string> schedules;
 };
+
+/// The prefix of a schedule as a sweep grid key or a --set-like key: "schedule.boundary.limit".
+inline constexpr const char* kScheduleKeyPrefix = "schedule.";
+/// Whether `key` is "schedule.PREFIX.KEY".
+SPOTTER_API bool IsScheduleKey(const std::string& key);
 
 /// The single-valued keys of a train spec, in the order the train command documents them.
 SPOTTER_API const std::vector<std::string>& TrainScalarKeys();

@@ -5,6 +5,7 @@
 //   episodes.csv     EpisodeRow per finished training episode
 //   eval.csv         EvalRow per evaluation (deterministic episodes without the boundary)
 //   updates.csv      UpdateRow per metric of each agent update
+//   schedule.csv     ScheduleRow per change of a scheduled value (runs with schedules only)
 //   summary.json     RunSummary, written when the training completes
 //   checkpoints/latest, checkpoints/final   CheckpointState (trainer.json), the agent's folder
 //                    and one state blob per env instance
@@ -32,9 +33,13 @@
 
 namespace spotter {
 
-/// The run folder format this build writes. 1: folders written before the format was recorded
-/// (read the same way); 2: adds the format number and the provenance.
-inline constexpr int kRunFormat = 2;
+/// The newest run folder format this build reads and writes. 1: folders written before the
+/// format was recorded (read the same way); 2: adds the format number and the provenance; 3:
+/// adds schedules and the boundary's off condition. A run without either is written as format 2,
+/// which older builds read to the same numbers; one with them as 3, which they refuse instead
+/// of training without its schedules.
+inline constexpr int kRunFormat = 3;
+inline constexpr int kRunFormatWithoutSchedules = 2;
 
 /// One finished training episode.
 struct EpisodeRow {
@@ -48,6 +53,12 @@ struct EvalRow {
   double mean_return = 0, std_return = 0;
   int episodes = 0;
   double mean_length = 0;
+};
+/// One change of a scheduled value: `key` ("boundary.limit", or "boundary" with the text "off"
+/// when the off condition took the boundary off) took `value` from env step `step` on.
+struct ScheduleRow {
+  std::int64_t step = 0;
+  std::string key, value;
 };
 /// One metric of one agent update.
 struct UpdateRow {
@@ -84,6 +95,9 @@ struct RunRecord {
   int eval_episodes = 0, threads = 1;
   std::int64_t checkpoint_every = 0;
   int num_envs = 1;
+  /// Format 3: key -> schedule text, and the off condition's text.
+  std::vector<std::pair<std::string, std::string>> schedules;
+  std::optional<std::string> boundary_off_when;
   std::vector<std::string> plugin_files;  ///< Files loaded besides the default locations.
   Provenance provenance;
 
@@ -92,8 +106,10 @@ struct RunRecord {
   /// Everything that decides the numbers, flat and as text, without the seed, the thread count,
   /// files and provenance: "env" -> "cartpole", "env:version" -> "1.0.0", "env.gravity" ->
   /// "9.8", "boundary" -> "none" or a name, "interventions" -> "push,nudge",
-  /// "intervention.push.magnitude", "steps", "eval_every", ... Runs with equal settings are one
-  /// setting of an experiment.
+  /// "intervention.push.magnitude", "steps", "eval_every", ... A schedule is "KEY@schedule" ->
+  /// its text ("boundary.limit@schedule" -> "6@0,12@50000") and the off condition
+  /// "boundary:off_when" -> "eval>=400", both only when given, so they are boundary keys. Runs
+  /// with equal settings are one setting of an experiment.
   std::map<std::string, std::string> Setting() const;
 };
 
@@ -128,6 +144,10 @@ struct CheckpointState {
   bool eval_pending = false;         ///< Stopped during an evaluation: it goes on first on resume.
   std::vector<double> eval_returns;  ///< The returns of its episodes done before the stop.
   double eval_length_sum = 0;        ///< Their lengths, summed.
+  // Schedules (absent in checkpoints of runs without them).
+  std::int64_t schedule_rows = 0;
+  std::vector<std::pair<std::string, double>> scheduled;  ///< The values the guards now have.
+  bool boundary_off = false;  ///< The off condition was met: no boundary from then on.
 };
 
 /// settings.json: a sweep run's place in its sweep.
@@ -176,6 +196,7 @@ class SPOTTER_API RunFolder {
   RunSummary ReadSummary() const;
   std::vector<EpisodeRow> ReadEpisodes() const;
   std::vector<EvalRow> ReadEval() const;
+  std::vector<ScheduleRow> ReadSchedule() const;        ///< Empty when there is no schedule.csv.
   void WriteSweepInfo(const SweepRunInfo& info) const;  ///< Once: kept if already there.
   bool HasSweepInfo() const;
   SweepRunInfo ReadSweepInfo() const;
@@ -189,13 +210,16 @@ class SPOTTER_API RunFolder {
   static std::string Format(const EpisodeRow& row);
   static std::string Format(const EvalRow& row);
   static std::string Format(const UpdateRow& row);
+  static std::string Format(const ScheduleRow& row);
   struct Tables {
     std::vector<std::string> episodes, eval, updates;
+    std::vector<std::string> schedule;
+    bool has_schedule = false;  ///< schedule.csv is written (a run with schedules).
   };
   void WriteTables(const Tables& tables) const;
   /// The first rows of each table, as many as `state` recorded. @throws Error naming the file
   /// when one holds fewer.
-  Tables ReadTables(const CheckpointState& state) const;
+  Tables ReadTables(const CheckpointState& state, bool has_schedule = false) const;
 
   // ---- Checkpoints: written into a staging folder, then swapped in whole.
   std::filesystem::path BeginCheckpoint(const std::string& name) const;  ///< The staging folder.
