@@ -370,6 +370,37 @@ TEST(SweepLimits, ADuplicateKeyIsRefusedAtEveryLevel) {
               HasSubstr("'env.a' is given twice"));
 }
 
+TEST(SweepGrid, SchedulesLeaveTheNamesOfSettingsWithoutThem) {
+  // The grid of kSmall plus a block of schedules: every run of kSmall keeps its name (its
+  // folder of an earlier sweep is found, not run again), pinned as above.
+  const std::string more = std::string(kSmall) +
+                           "    - boundary: ring-angle\n"
+                           "      schedule.boundary.limit: ['6@0,12@1000', 'step:6@0,12@1000']\n"
+                           "    - boundary: ring-angle\n"
+                           "      boundary_off_when: eval >= 400\n";
+  const SweepFile before = ParseSweepText(kSmall, "small.yaml");
+  const SweepFile after = ParseSweepText(more, "small.yaml");
+  ASSERT_EQ(after.settings.size(), before.settings.size() + 3);
+  for (std::size_t k = 0; k < before.settings.size(); ++k) {
+    EXPECT_EQ(after.settings[k].id, before.settings[k].id) << before.settings[k].label;
+    EXPECT_EQ(CanonicalText(after.settings[k].config, 1u),
+              CanonicalText(before.settings[k].config, 1u));
+  }
+  std::set<std::string> ids;
+  for (const auto& r : AllRuns(after)) ids.insert(r.id);
+  for (const auto& r : AllRuns(before)) EXPECT_EQ(ids.count(r.id), 1u) << r.id;
+  EXPECT_EQ(ids.count("3af314806654e954"), 1u);
+  EXPECT_EQ(ids.count("066f17f6f773a159"), 1u);
+  // A schedule is part of its setting's text (normalized), and so of its name.
+  const auto& linear = after.settings[7];
+  EXPECT_EQ(linear.label, "ring-angle schedule.boundary.limit=6@0,12@1000");
+  EXPECT_THAT(CanonicalText(linear.config, std::nullopt),
+              HasSubstr(R"("schedule":{"boundary.limit":"6@0,12@1000"})"));
+  EXPECT_NE(linear.id, after.settings[8].id);
+  EXPECT_EQ(after.settings[9].config.scalars.at("boundary-off-when"), "eval>=400");
+  EXPECT_EQ(CanonicalText(before.settings[1].config, 1u).find("schedule"), std::string::npos);
+}
+
 TEST(SweepGrid, BadSchedulesInTheGridNameTheFileAndTheKey) {
   const std::string head =
       "env: cartpole\nagent: random\nsteps: 100\nsweep:\n  seeds: 1\n  grid:\n";
