@@ -266,10 +266,13 @@ std::string NormalizeValue(const std::string& text) {
 
 void ApplyToSpec(TrainSpec& spec, const std::string& key, const std::string& value) {
   if (key == "boundary" && value == "none") {
-    // Every schedule and the off condition belong to the boundary.
+    // The boundary's and its interventions' schedules and the off condition go with it; an
+    // env's stay.
     spec.scalars.erase("boundary");
     spec.scalars.erase(kBoundaryOffWhen);
-    spec.schedules.clear();
+    for (auto it = spec.schedules.begin(); it != spec.schedules.end();) {
+      it = StartsWith(it->first, "env.") ? std::next(it) : spec.schedules.erase(it);
+    }
     spec.interventions.clear();
     for (auto it = spec.sets.begin(); it != spec.sets.end();) {
       const bool guard_key =

@@ -704,6 +704,7 @@ void RunFolder::WriteState(const fs::path& checkpoint, const CheckpointState& s)
     j["schedule_rows"] = s.schedule_rows;
     j["scheduled"] = s.scheduled;
     j["boundary_off"] = s.boundary_off;
+    j["env_scheduled"] = s.env_scheduled;
   }
   const std::string text = j.dump(1) + "\n";
   WriteFileAtomic(checkpoint / kTrainerState, text);
@@ -742,6 +743,7 @@ CheckpointState RunFolder::ReadState(const fs::path& checkpoint) {
     s.schedule_rows = j.value("schedule_rows", std::int64_t{0});
     s.scheduled = j.value("scheduled", std::vector<std::pair<std::string, double>>{});
     s.boundary_off = j.value("boundary_off", false);
+    s.env_scheduled = j.value("env_scheduled", decltype(s.env_scheduled){});
   } catch (const json::exception& e) {
     throw Error("'" + file.string() + "' is not a Spotter trainer state: " + e.what());
   }

@@ -15,6 +15,7 @@ namespace spotter {
 namespace {
 
 constexpr const char* kStepPrefix = "step:";
+constexpr const char* kKeys = "boundary.KEY, intervention.KEY, intervention.NAME.KEY, env.KEY";
 constexpr const char* kForm =
     "[step:]VALUE@STEP,VALUE@STEP,... with numbers, the env steps increasing from 0 or more "
     "(e.g. 6@0,12@50000)";
@@ -79,6 +80,20 @@ std::string NumericKeys(const GuardFactory& factory) {
   return keys.empty() ? "none" : keys;
 }
 
+/// Numeric (an int only in the step form).
+void CheckType(const Schedule& s, const ParamSpec& spec, const std::string& owner,
+               const std::string& who) {
+  if (spec.type != ParamType::kDouble && spec.type != ParamType::kInt) {
+    throw ParamError(who + ": " + owner + "'s '" + spec.key + "' is a " + ParamTypeName(spec.type) +
+                     " parameter; only numeric (double, int) parameters can be scheduled");
+  }
+  if (spec.type == ParamType::kInt && !s.step_form) {
+    throw ParamError(who + ": " + owner + "'s '" + spec.key +
+                     "' is an int parameter; a linear schedule would give it fractions: use the "
+                     "step form (step:VALUE@STEP,...) with whole values");
+  }
+}
+
 void CheckTarget(const Schedule& s, const GuardFactory& factory, const std::string& who) {
   std::string owner;
   const ParamSpec* spec = FindTarget(s, factory, owner);
@@ -87,15 +102,33 @@ void CheckTarget(const Schedule& s, const GuardFactory& factory, const std::stri
                      "'; allowed: a numeric parameter of the boundary (" + NumericKeys(factory) +
                      ") or of an intervention in use (intervention.KEY, intervention.NAME.KEY)");
   }
-  if (spec->type != ParamType::kDouble && spec->type != ParamType::kInt) {
-    throw ParamError(who + ": " + owner + "'s '" + spec->key + "' is a " +
-                     ParamTypeName(spec->type) +
-                     " parameter; only numeric (double, int) parameters can be scheduled");
+  CheckType(s, *spec, owner, who);
+}
+
+/// An env schedule: a numeric parameter of the env, every point's value allowed.
+void CheckEnvSchedule(const Registry& registry, const RunConfig& config, const Schedule& s) {
+  const std::string who = "--schedule " + s.key;
+  const PluginEntry& env = registry.Find(PluginKind::kEnv, config.env.name);
+  const std::string owner = Who(PluginKind::kEnv, env.name);
+  const ParamSpec* spec = env.schema.Find(s.key.substr(4));
+  if (spec == nullptr) {
+    std::string keys;
+    for (const auto& p : env.schema.specs()) {
+      if (p.type == ParamType::kDouble || p.type == ParamType::kInt) {
+        keys += (keys.empty() ? "" : ", ") + std::string("env.") + p.key;
+      }
+    }
+    throw ParamError(who + ": " + owner + " has no parameter '" + s.key +
+                     "'; allowed: a numeric parameter of the env (" +
+                     (keys.empty() ? std::string("none") : keys) + ")");
   }
-  if (spec->type == ParamType::kInt && !s.step_form) {
-    throw ParamError(who + ": " + owner + "'s '" + spec->key +
-                     "' is an int parameter; a linear schedule would give it fractions: use the "
-                     "step form (step:VALUE@STEP,...) with whole values");
+  CheckType(s, *spec, owner, who);
+  for (const auto& [step, value] : s.points) {
+    try {
+      registry.Resolve(env, WithSchedule(config, {{s.key, value}}, false).env.settings);
+    } catch (const ParamError& e) {
+      throw ParamError(who + " at step " + std::to_string(step) + ": " + e.what());
+    }
   }
 }
 
@@ -131,17 +164,16 @@ double Schedule::ValueAt(std::int64_t step) const {
 
 Schedule ParseSchedule(const std::string& key, const std::string& text, const std::string& who) {
   const std::string named = who + " " + key;
-  if (!StartsWith(key, "boundary.") && !StartsWith(key, "intervention.")) {
-    const std::string why = StartsWith(key, "agent.") ? " (an agent keeps its own schedules)"
-                            : StartsWith(key, "env.")
-                                ? " (an env is not rebuilt in the middle of its episodes)"
-                                : "";
-    throw ParamError(named + ": '" + key + "' cannot be scheduled" + why +
-                     "; allowed: boundary.KEY, intervention.KEY, intervention.NAME.KEY");
+  const char* prefix = StartsWith(key, "boundary.")       ? "boundary."
+                       : StartsWith(key, "intervention.") ? "intervention."
+                       : StartsWith(key, "env.")          ? "env."
+                                                          : nullptr;
+  if (prefix == nullptr) {
+    const std::string why = StartsWith(key, "agent.") ? " (an agent keeps its own schedules)" : "";
+    throw ParamError(named + ": '" + key + "' cannot be scheduled" + why + "; allowed: " + kKeys);
   }
-  if (key.size() <=
-      std::string(StartsWith(key, "boundary.") ? "boundary." : "intervention.").size()) {
-    throw ParamError(named + ": no parameter named; allowed: boundary.KEY, intervention.KEY");
+  if (key.size() <= std::string(prefix).size()) {
+    throw ParamError(named + ": no parameter named; allowed: " + kKeys);
   }
   Schedule s;
   s.key = key;
@@ -189,19 +221,31 @@ OffCondition ParseOffCondition(const std::string& text, const std::string& who) 
 }
 
 void CheckSchedules(const Registry& registry, const RunConfig& config) {
+  bool guard_schedules = false;
+  for (const Schedule& s : config.schedules) {
+    if (StartsWith(s.key, "env.")) {
+      CheckEnvSchedule(registry, config, s);
+    } else {
+      guard_schedules = true;
+    }
+  }
   if (!config.boundary) {
-    if (!config.schedules.empty()) {
-      throw ParamError("--schedule " + config.schedules[0].key +
-                       ": a schedule needs a boundary; name one (--boundary NAME)");
+    for (const Schedule& s : config.schedules) {
+      if (StartsWith(s.key, "env.")) continue;
+      throw ParamError("--schedule " + s.key +
+                       ": a schedule of the boundary or its interventions needs a boundary; name "
+                       "one (--boundary NAME)");
     }
     if (config.boundary_off_when) {
       throw ParamError("--boundary-off-when needs a boundary to take off; name one");
     }
     return;
   }
+  if (!guard_schedules) return;
   const GuardFactory factory(registry, config.boundary, config.interventions,
                              config.intervention_settings);
   for (const Schedule& s : config.schedules) {
+    if (StartsWith(s.key, "env.")) continue;
     const std::string who = "--schedule " + s.key;
     CheckTarget(s, factory, who);
     for (const auto& [step, value] : s.points) {
@@ -231,11 +275,13 @@ RunConfig WithSchedule(const RunConfig& config,
     c.boundary.reset();
     c.interventions.clear();
     c.intervention_settings.clear();
-    return c;
   }
   // Settings apply in order, later ones winning: a scheduled value overrides a --set.
   for (const auto& [key, value] : values) {
-    if (StartsWith(key, "boundary.") && c.boundary) {
+    if (boundary_off && !StartsWith(key, "env.")) continue;
+    if (StartsWith(key, "env.")) {
+      c.env.settings.emplace_back(key.substr(4), ScheduleValueText(value));
+    } else if (StartsWith(key, "boundary.") && c.boundary) {
       c.boundary->settings.emplace_back(key.substr(9), ScheduleValueText(value));
     } else if (StartsWith(key, "intervention.")) {
       c.intervention_settings.emplace_back(key.substr(13), ScheduleValueText(value));

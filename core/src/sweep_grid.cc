@@ -24,7 +24,8 @@ using UsageError = ParamError;
 constexpr const char* kBlockKeysAllowed =
     "env, agent, boundary, intervention, steps, eval-every, eval-episodes, threads, "
     "checkpoint-every, boundary-off-when, PREFIX.KEY with PREFIX env, agent, boundary or "
-    "intervention, or schedule.PREFIX.KEY (a schedule of boundary.KEY or intervention.KEY)";
+    "intervention, or schedule.PREFIX.KEY (a schedule of boundary.KEY, intervention.KEY or "
+    "env.KEY)";
 
 std::string Dashed(std::string key) {
   for (char& c : key) c = c == '_' ? '-' : c;
@@ -268,7 +269,8 @@ Block ReadBlock(const YAML::Node& block, const std::string& who) {
   }
   for (const auto& a : axes) {
     if (none && (StartsWith(a.key, "boundary.") || StartsWith(a.key, "intervention") ||
-                 IsScheduleKey(a.key) || a.key == "boundary-off-when")) {
+                 StartsWith(a.key, "schedule.boundary.") ||
+                 StartsWith(a.key, "schedule.intervention.") || a.key == "boundary-off-when")) {
       throw UsageError(who + ": '" + a.key +
                        "' is set with 'boundary: none' (a run without boundary has no "
                        "boundary or intervention settings)");

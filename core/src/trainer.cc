@@ -255,6 +255,15 @@ struct Trainer::Impl {
   void MaybeTakeBoundaryOff(double mean);
   /// Guards with state.scheduled and state.boundary_off.
   void RebuildGuards();
+  bool has_env_schedule() const;
+  /// The env part of state.scheduled.
+  std::vector<std::pair<std::string, double>> EnvScheduled() const;
+  /// Training env instance `i` made again with the scheduled env `values`.
+  void RebuildEnv(int i, const std::vector<std::pair<std::string, double>>& values);
+  /// Every training env made with the env values at the start.
+  void StartEnvSchedule();
+  /// At the end of instance i's episode: rebuilt if its env values changed (true then).
+  bool TakeEnvSchedule(int i);
   /// Steps until done (false) or stopped (true).
   bool Loop(const std::atomic<int>* stop, std::int64_t stop_at_step,
             const std::function<double()>& wall, Progress& bar);
@@ -360,7 +369,7 @@ bool Trainer::Impl::Evaluate(const std::atomic<int>* stop) {
 }
 
 void Trainer::Impl::ApplySchedule() {
-  if (config.schedules.empty() || state.boundary_off) return;
+  if (config.schedules.empty()) return;
   // The values move only at multiples of kScheduleEvery: read them once per multiple.
   if (state.step / kScheduleEvery == schedule_quantum) return;
   schedule_quantum = state.step / kScheduleEvery;
@@ -368,11 +377,14 @@ void Trainer::Impl::ApplySchedule() {
   if (values == state.scheduled) return;
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (k < state.scheduled.size() && state.scheduled[k] == values[k]) continue;
+    // Once the boundary is off, only the env's values still act.
+    if (state.boundary_off && values[k].first.rfind("env.", 0) != 0) continue;
     tables.schedule.push_back(RunFolder::Format(
         ScheduleRow{state.step, values[k].first, ScheduleValueText(values[k].second)}));
   }
   state.scheduled = values;
-  RebuildGuards();
+  // The guards take the new values at once; an env instance at the end of its episode.
+  if (!state.boundary_off) RebuildGuards();
 }
 
 void Trainer::Impl::MaybeTakeBoundaryOff(double mean) {
@@ -382,6 +394,42 @@ void Trainer::Impl::MaybeTakeBoundaryOff(double mean) {
   state.boundary_off = true;
   tables.schedule.push_back(RunFolder::Format(ScheduleRow{state.step, "boundary", "off"}));
   RebuildGuards();
+}
+
+bool Trainer::Impl::has_env_schedule() const {
+  return std::any_of(config.schedules.begin(), config.schedules.end(),
+                     [](const Schedule& s) { return s.key.rfind("env.", 0) == 0; });
+}
+
+std::vector<std::pair<std::string, double>> Trainer::Impl::EnvScheduled() const {
+  std::vector<std::pair<std::string, double>> env;
+  for (const auto& kv : state.scheduled) {
+    if (kv.first.rfind("env.", 0) == 0) env.push_back(kv);
+  }
+  return env;
+}
+
+void Trainer::Impl::RebuildEnv(int i, const std::vector<std::pair<std::string, double>>& values) {
+  const Settings settings = WithSchedule(config, values, false).env.settings;
+  envs[i] =
+      Registry::CreateFrom<PluginKind::kEnv>(*env_entry, registry->Resolve(*env_entry, settings));
+  state.env_scheduled.resize(static_cast<std::size_t>(num_envs));
+  state.env_scheduled[static_cast<std::size_t>(i)] = values;
+}
+
+void Trainer::Impl::StartEnvSchedule() {
+  if (!has_env_schedule()) return;
+  for (int i = 0; i < num_envs; ++i) RebuildEnv(i, EnvScheduled());
+  RebuildGuards();
+}
+
+bool Trainer::Impl::TakeEnvSchedule(int i) {
+  if (!has_env_schedule()) return false;
+  const auto want = EnvScheduled();
+  if (want == state.env_scheduled.at(static_cast<std::size_t>(i))) return false;
+  RebuildEnv(i, want);
+  RebuildGuards();
+  return true;
 }
 
 void Trainer::Impl::RebuildGuards() {
@@ -434,6 +482,11 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
   SPOTTER_THROW_UNLESS(s.running.size() == static_cast<std::size_t>(num_envs), Error,
                        "checkpoint '" + where.string() + "' is for another num_envs");
   agent->Load(RunFolder::AgentDir(where));
+  if (has_env_schedule()) {
+    SPOTTER_THROW_UNLESS(s.env_scheduled.size() == static_cast<std::size_t>(num_envs), Error,
+                         "checkpoint '" + where.string() + "' lacks the env values per env");
+    for (int i = 0; i < num_envs; ++i) RebuildEnv(i, s.env_scheduled[static_cast<std::size_t>(i)]);
+  }
   if (s.exact) {
     SPOTTER_THROW_UNLESS(s.observations.size() == static_cast<std::size_t>(num_envs), Error,
                          "checkpoint '" + where.string() + "' lacks an observation per env");
@@ -517,7 +570,13 @@ void Trainer::Impl::StepAll() {
     state.running[i].Add(result, &rec);
     if (result.terminated || result.truncated) {
       RecordEpisode(i, state.step + i + 1);
-      CallPlugin(env_who, "Reset", [&] { envs[i]->Reset(std::nullopt, first); });
+      // An instance rebuilt with new env values starts a random stream of its own.
+      std::optional<std::uint64_t> seed;
+      if (TakeEnvSchedule(i)) {
+        seed = DeriveSeed(DeriveSeed(config.seed, kEnvSeedStream + i),
+                          static_cast<std::uint64_t>(state.episodes));
+      }
+      CallPlugin(env_who, "Reset", [&] { envs[i]->Reset(seed, first); });
       CheckStep(env_who, "Reset", first, 0.0, obs.rows());
       after.col(i) = first;
     } else {
@@ -556,8 +615,9 @@ Trainer::Trainer(const Registry& registry, RunConfig config, fs::path out) : Tra
                      "' already holds a run; continue it with --resume, or choose another --out");
   }
   impl_->Build();
-  impl_->ResetEnvs();
   impl_->ApplySchedule();
+  impl_->StartEnvSchedule();
+  impl_->ResetEnvs();
   impl_->WriteConfig();
 }
 
@@ -592,6 +652,11 @@ std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
     // same numbers as a fresh run); the tables are rewritten at its first checkpoint.
     s.warnings.push_back("run folder '" + out.string() +
                          "' has no checkpoint yet: the run starts again from step 0");
+    if (s.has_schedule()) {  // as a fresh run: the values at step 0 before the first reset
+      s.ApplySchedule();
+      s.StartEnvSchedule();
+      s.ResetEnvs();
+    }
   }
   if (steps) s.WriteConfig();
   return t;

@@ -123,6 +123,37 @@ TEST(Schedule, TheBoundaryComesOffOnceTheEvaluationReachesTheCondition) {
   }
 }
 
+TEST(Schedule, AnEnvValueReachesEachEnvAtItsNextEpisodeAndResumesExactly) {
+  // No boundary needed. CartPole's push force 10 N until 2000 steps, then 1 N: episodes that end
+  // before 2000 are the static run's; an instance takes the new force when its episode ends.
+  const std::string base =
+      "train --env cartpole --agent random --steps 5000 --seed 3 --eval-every 1000 "
+      "--eval-episodes 2 --set agent.num_envs=2 --out '";
+  const std::string sched = " --schedule env.force_mag=step:10@0,1@2000";
+  const auto fixed = RunDir("env_fixed"), whole = RunDir("env_whole");
+  ASSERT_EQ(Spotter(base + fixed.string() + "'").code, 0);
+  const auto o = Spotter(base + whole.string() + "'" + sched);
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(Slurp(whole / "schedule.csv"),
+            "step,key,value\n0,env.force_mag,10\n2000,env.force_mag,1\n");
+  const auto before = EpisodesUpTo(fixed, 1999);
+  ASSERT_GT(before.size(), 10u);
+  EXPECT_EQ(EpisodesUpTo(whole, 1999), before);
+  EXPECT_NE(Slurp(whole / "episodes.csv"), Slurp(fixed / "episodes.csv"));
+  // The evaluation env keeps the configured force: the task is the same.
+  EXPECT_EQ(nlohmann::json::parse(Slurp(whole / "config.json"))["env"]["params"]["force_mag"], 10);
+  // Stopped before the change, and after it while some instances still run their old episode.
+  for (const char* at : {"1500", "2010"}) {
+    const auto parts = RunDir(std::string("env_parts_") + at);
+    ASSERT_EQ(Spotter(base + parts.string() + "'" + sched + " --stop-at-step " + at).code, 3);
+    const auto resumed = Spotter("train --resume '" + parts.string() + "'");
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    for (const char* f : {"episodes.csv", "eval.csv", "schedule.csv"}) {
+      EXPECT_EQ(Slurp(whole / f), Slurp(parts / f)) << f << " stopped at " << at;
+    }
+  }
+}
+
 TEST(Schedule, AConfigFileHoldsTheSameKeysAndTheCommandLineWins) {
   const auto dir = RunDir("sched_yaml");
   fs::create_directories(dir);
@@ -176,13 +207,23 @@ INSTANTIATE_TEST_SUITE_P(
                  "--schedule boundary.limit: 'abc' is not VALUE@STEP"},
         BadInput{"--boundary ring-angle --schedule boundary.limit=6@0,500@100",
                  "--schedule boundary.limit at step 100: "},
-        BadInput{"--boundary ring-angle --schedule env.gravity=1@0",
-                 "'env.gravity' cannot be scheduled"},
+        BadInput{"--schedule env.gravity=1@0",
+                 "--schedule env.gravity: env 'cartpole' has no parameter 'env.gravity'; allowed: "
+                 "a numeric parameter of the env (env.max_episode_steps, env.force_mag, "
+                 "env.substeps, env.reset_noise)"},
+        BadInput{"--schedule env.max_episode_steps=100@0,200@1000",
+                 "'max_episode_steps' is an int parameter; a linear schedule would give it "
+                 "fractions: use the step form"},
+        BadInput{"--schedule env.force_mag=10@0,2000@500",
+                 "--schedule env.force_mag at step 500: "},
+        BadInput{"--schedule agent.learning_rate=1@0", "(an agent keeps its own schedules)"},
         BadInput{"--boundary ring-angle --schedule boundary.limit",
                  "--schedule 'boundary.limit' is not KEY=[step:]VALUE@STEP"},
         BadInput{"--boundary ring-angle --schedule intervention.nope=1@0",
                  "has no parameter 'intervention.nope'"},
-        BadInput{"--schedule boundary.limit=6@0", "a schedule needs a boundary"},
+        BadInput{"--schedule boundary.limit=6@0",
+                 "--schedule boundary.limit: a schedule of the boundary or its interventions needs "
+                 "a boundary"},
         BadInput{"--boundary ring-angle --boundary-off-when 'eval<3'",
                  "--boundary-off-when 'eval<3' is not a condition; allowed: eval>=VALUE or "
                  "eval>VALUE"},

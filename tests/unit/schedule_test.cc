@@ -83,12 +83,13 @@ TEST(Schedule, BadInputNamesTheFlagTheKeyAndWhatIsAllowed) {
   EXPECT_THAT(ErrorOf("boundary.limit", ""), HasSubstr("no points; allowed:"));
   EXPECT_THAT(ErrorOf("boundary.limit", "step:"), HasSubstr("no points; allowed:"));
   // Keys that are not the host's to schedule.
-  EXPECT_THAT(ErrorOf("env.gravity", "9.8@0"),
-              HasSubstr("'env.gravity' cannot be scheduled (an env is not rebuilt in the middle "
-                        "of its episodes); allowed: boundary.KEY, intervention.KEY"));
   EXPECT_THAT(ErrorOf("agent.learning_rate", "1@0"),
               HasSubstr("(an agent keeps its own schedules)"));
-  EXPECT_THAT(ErrorOf("limit", "6@0"), HasSubstr("'limit' cannot be scheduled; allowed:"));
+  EXPECT_THAT(ErrorOf("limit", "6@0"),
+              HasSubstr("'limit' cannot be scheduled; allowed: boundary.KEY, intervention.KEY, "
+                        "intervention.NAME.KEY, env.KEY"));
+  EXPECT_THAT(ErrorOf("env.", "6@0"), HasSubstr("no parameter named"));
+  EXPECT_EQ(ErrorOf("env.force_mag", "10@0,1@100"), "(no error)");
   EXPECT_THAT(ErrorOf("boundary.", "6@0"), HasSubstr("no parameter named"));
 }
 
@@ -118,7 +119,9 @@ TEST(Schedule, ValuesGoToTheBoundaryAndInterventionSettingsAndOffTakesTheBoundar
   EXPECT_EQ(on.boundary->settings.back(), (std::pair<std::string, std::string>{"limit", "7.5"}));
   EXPECT_EQ(on.intervention_settings.back(),
             (std::pair<std::string, std::string>{"push.magnitude", "0.5"}));
-  const RunConfig off = WithSchedule(c, {{"boundary.limit", 7.5}}, true);
+  // An env value goes to the env's settings, with or without the boundary.
+  const RunConfig off = WithSchedule(c, {{"boundary.limit", 7.5}, {"env.force_mag", 2}}, true);
+  EXPECT_EQ(off.env.settings.back(), (std::pair<std::string, std::string>{"force_mag", "2"}));
   EXPECT_FALSE(off.boundary.has_value());
   EXPECT_TRUE(off.interventions.empty());
   EXPECT_TRUE(off.intervention_settings.empty());
@@ -168,10 +171,11 @@ boundary_off_when: eval >= 400
   const TrainSpec again = ParseTrainSpec(TrainSpecYaml(spec), "again");
   EXPECT_EQ(again.schedules, spec.schedules);
   EXPECT_EQ(again.scalars, spec.scalars);
-  // `boundary: none` takes the schedules and the condition with the boundary.
+  // `boundary: none` takes the boundary's schedules and the condition with it; an env's stay.
   TrainSpec none = spec;
+  none.schedules["env.force_mag"] = "10@0,5@500";
   ApplyToSpec(none, "boundary", "none");
-  EXPECT_TRUE(none.schedules.empty());
+  EXPECT_EQ(none.schedules, (std::map<std::string, std::string>{{"env.force_mag", "10@0,5@500"}}));
   EXPECT_EQ(none.scalars.count("boundary-off-when"), 0u);
 }
 

@@ -148,6 +148,9 @@ struct CheckpointState {
   std::int64_t schedule_rows = 0;
   std::vector<std::pair<std::string, double>> scheduled;  ///< The values the guards now have.
   bool boundary_off = false;  ///< The off condition was met: no boundary from then on.
+  /// Per env instance, the scheduled env values it was built with (it takes new ones when its
+  /// episode ends); empty without env schedules.
+  std::vector<std::vector<std::pair<std::string, double>>> env_scheduled;
 };
 
 /// settings.json: a sweep run's place in its sweep.

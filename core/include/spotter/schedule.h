@@ -1,5 +1,5 @@
-// Host-side schedules: numeric boundary and intervention parameters that change with the env
-// steps of training, and a condition on the unguarded evaluation that takes the boundary off.
+// Host-side schedules: numeric boundary, intervention and env parameters that change with the
+// env steps of training, and a condition on the unguarded evaluation that takes the boundary off.
 //
 //   --schedule boundary.limit=6@0,12@50000          piecewise linear in env steps, constant
 //                                                   before the first and after the last point
@@ -10,8 +10,10 @@
 //
 // A plugin never sees a schedule: the trainer rebuilds the boundary and its interventions from
 // their parameters whenever a scheduled value changes (docs/writing-a-boundary.md, "Schedules"),
-// at most once every kScheduleEvery env steps. Agents keep their own schedules (a learning
-// rate); env parameters are not scheduled (an env is not rebuilt in the middle of an episode).
+// at most once every kScheduleEvery env steps. A training env instance takes a new env value
+// when its episode ends (it is rebuilt with the value and reset then: an env is never rebuilt in
+// the middle of an episode); the evaluation env keeps the configured values (the task). Agents
+// keep their own schedules (a learning rate) and cannot be scheduled.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +40,8 @@ SPOTTER_API std::string ScheduleValueText(double value);
 
 /// One scheduled parameter.
 struct SPOTTER_API Schedule {
-  /// "boundary.KEY", "intervention.KEY" (every intervention that declares KEY) or
-  /// "intervention.NAME.KEY".
+  /// "boundary.KEY", "intervention.KEY" (every intervention that declares KEY),
+  /// "intervention.NAME.KEY" or "env.KEY".
   std::string key;
   bool step_form = false;  ///< Each value holds until the next point (else linear).
   std::vector<std::pair<std::int64_t, double>> points;  ///< (env step, value), steps increasing.
@@ -51,8 +53,8 @@ struct SPOTTER_API Schedule {
 
 /// Parses "[step:]VALUE@STEP,VALUE@STEP,..." for `key`; `who` names the source in messages
 /// ("--schedule", "config 'x.yaml': schedule"). @throws ParamError naming who, the key and what
-/// is allowed: a key outside boundary.KEY / intervention.KEY, a value or step that is not a
-/// number, steps that do not increase.
+/// is allowed: a key outside boundary.KEY / intervention.KEY / env.KEY, a value or step that is
+/// not a number, steps that do not increase.
 SPOTTER_API Schedule ParseSchedule(const std::string& key, const std::string& text,
                                    const std::string& who);
 
@@ -66,9 +68,10 @@ struct SPOTTER_API OffCondition {
 /// @throws ParamError naming `who` and the allowed form.
 SPOTTER_API OffCondition ParseOffCondition(const std::string& text, const std::string& who);
 
-/// Every schedule against the plugins of `config`: the key is a numeric parameter of the
-/// boundary or of an intervention in use (an int one only in the step form), and every point's
-/// value is allowed by the parameter's range; a schedule or an off condition needs a boundary.
+/// Every schedule against the plugins of `config`: the key is a numeric parameter of the env, the
+/// boundary or an intervention in use (an int one only in the step form), and every point's
+/// value is allowed by the parameter's range; a boundary or intervention schedule and an off
+/// condition need a boundary.
 /// @throws ParamError naming the key and what is allowed.
 SPOTTER_API void CheckSchedules(const Registry& registry, const RunConfig& config);
 
@@ -77,8 +80,9 @@ SPOTTER_API void CheckSchedules(const Registry& registry, const RunConfig& confi
 SPOTTER_API std::vector<std::pair<std::string, double>> ScheduledValues(const RunConfig& config,
                                                                         std::int64_t step);
 
-/// `config` with `values` (ScheduledValues) applied to its boundary and intervention settings,
-/// and without boundary and interventions when `boundary_off`.
+/// `config` with `values` (ScheduledValues) applied to its env, boundary and intervention
+/// settings, and without boundary and interventions (the env values still applied) when
+/// `boundary_off`.
 SPOTTER_API RunConfig WithSchedule(const RunConfig& config,
                                    const std::vector<std::pair<std::string, double>>& values,
                                    bool boundary_off);
