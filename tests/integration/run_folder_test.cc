@@ -72,7 +72,7 @@ TEST(RunFolder, AFormatFromTheFutureIsRefusedByName) {
     const auto o = Spotter(command);
     EXPECT_EQ(o.code, 2) << command;
     EXPECT_EQ(Lines(o.err), 1) << o.err;
-    EXPECT_THAT(o.err, HasSubstr("has run folder format 99; this spotter reads formats 1 to 2"));
+    EXPECT_THAT(o.err, HasSubstr("has run folder format 99; this spotter reads formats 1 to 3"));
   }
 }
 
