@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "cli_util.h"
 
@@ -52,6 +53,21 @@ TEST(Compare, GroupsByTheFullSettingAndNamesWhatDiffers) {
   for (const auto& line : lines) medians += line.find("seeds reached it") != std::string::npos;
   EXPECT_EQ(medians, 2) << o.out;
   EXPECT_THAT(o.out, HasSubstr("no baseline"));
+  // Falls: the run's terminated episodes (column 8 of episodes.csv), counted from the file; the
+  // random agent never reaches 475, so its falls to the threshold are not reached either.
+  int falls = 0;
+  const auto rows = SplitLines(Slurp(PoleRing() / "episodes.csv"));
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    std::stringstream row(rows[k]);
+    std::string cell;
+    for (int c = 0; c < 8; ++c) std::getline(row, cell, ',');
+    falls += cell == "1";
+  }
+  ASSERT_GT(falls, 0);
+  const std::string n = std::to_string(falls) + ".0";
+  EXPECT_THAT(o.out, HasSubstr("falls to threshold not reached [not reached, not reached], "
+                               "falls, whole run " +
+                               n + " [" + n + ", " + n + "]"));
 }
 
 TEST(Compare, RatioToTheBaselineOfTheSameTraining) {
