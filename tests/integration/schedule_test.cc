@@ -79,6 +79,33 @@ TEST(Schedule, ChangesAreRecordedWrittenToConfigAndReachTheBoundary) {
   EXPECT_EQ(nlohmann::json::parse(Slurp(fixed / "config.json"))["format"], 2);
 }
 
+TEST(Schedule, AnInterventionParameterIsScheduledAsABoundarys) {
+  // push at full strength until 2000 steps, then at a fifth, on an env with a continuous action
+  // (on CartPole's two actions the magnitude does nothing): the same episodes as the static
+  // push until then, others after. "intervention.magnitude" reaches every intervention that
+  // declares it, "intervention.push.magnitude" push only.
+  auto train = [](const fs::path& out, const std::string& extra) {
+    return Spotter(
+        "train --env inverted-pendulum --agent random --boundary ring-angle "
+        "--intervention push --set boundary.limit=2 --steps 5000 --seed 3 "
+        "--eval-every 1000 --eval-episodes 2 --out '" +
+        out.string() + "' " + extra);
+  };
+  const auto fixed = RunDir("push_fixed");
+  ASSERT_EQ(train(fixed, "").code, 0);
+  for (const char* key : {"intervention.magnitude", "intervention.push.magnitude"}) {
+    const auto run = RunDir(std::string("push_") + key);
+    const auto o = train(run, std::string("--schedule ") + key + "=step:1@0,0.2@2000");
+    ASSERT_EQ(o.code, 0) << o.err;
+    EXPECT_EQ(Slurp(run / "schedule.csv"),
+              "step,key,value\n0," + std::string(key) + ",1\n2000," + key + ",0.2\n");
+    const auto before = EpisodesUpTo(fixed, 1999);
+    ASSERT_GE(before.size(), 5u);
+    EXPECT_EQ(EpisodesUpTo(run, 1999), before) << key;
+    EXPECT_NE(Slurp(run / "episodes.csv"), Slurp(fixed / "episodes.csv")) << key;
+  }
+}
+
 TEST(Schedule, AResumeAcrossAChangeGivesTheUninterruptedNumbers) {
   const std::string args =
       "--schedule boundary.limit=2@0,11@3000 --schedule boundary.penalty=step:-10@0,-1@2000 "
