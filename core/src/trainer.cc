@@ -20,6 +20,7 @@
 #include "spotter/registry.h"
 #include "spotter/run_episode.h"
 #include "spotter/run_folder.h"
+#include "spotter/schedule.h"
 
 namespace spotter {
 namespace fs = std::filesystem;
@@ -208,7 +209,11 @@ struct Trainer::Impl {
   const PluginEntry* agent_entry = nullptr;
   std::string env_who, agent_who;
   ParamValues env_values, agent_values;
-  std::unique_ptr<GuardFactory> guard_factory;
+  std::unique_ptr<GuardFactory> guard_factory;  // the configuration's: what config.json records
+  // The guards' plugins when a schedule or the off condition changed them (rebuilt, never
+  // reconfigured: a plugin's parameters are fixed for its life).
+  std::unique_ptr<GuardFactory> scheduled_guards;
+  std::int64_t schedule_quantum = -1;  // step / kScheduleEvery when the schedules were last read
 
   PluginPtr<Agent> agent;
   std::vector<PluginPtr<Env>> envs;
@@ -242,6 +247,23 @@ struct Trainer::Impl {
   void StepAll();
   void RecordEpisode(int i, std::int64_t end_step);
   void MaybeUpdate(bool update_due);
+  bool has_schedule() const { return !config.schedules.empty() || config.boundary_off_when; }
+  /// The scheduled values at this step: on a change, a schedule.csv row per changed key and
+  /// guards rebuilt with them.
+  void ApplySchedule();
+  /// After an evaluation of mean return `mean`: the boundary off if the condition is met.
+  void MaybeTakeBoundaryOff(double mean);
+  /// Guards with state.scheduled and state.boundary_off.
+  void RebuildGuards();
+  bool has_env_schedule() const;
+  /// The env part of state.scheduled.
+  std::vector<std::pair<std::string, double>> EnvScheduled() const;
+  /// Training env instance `i` made again with the scheduled env `values`.
+  void RebuildEnv(int i, const std::vector<std::pair<std::string, double>>& values);
+  /// Every training env made with the env values at the start.
+  void StartEnvSchedule();
+  /// At the end of instance i's episode: rebuilt if its env values changed (true then).
+  bool TakeEnvSchedule(int i);
   /// Steps until done (false) or stopped (true).
   bool Loop(const std::atomic<int>* stop, std::int64_t stop_at_step,
             const std::function<double()>& wall, Progress& bar);
@@ -250,6 +272,7 @@ struct Trainer::Impl {
 void Trainer::Impl::Resolve() {
   // Every plugin and value, before anything runs.
   CheckNumbers(config);
+  CheckSchedules(*registry, config);
   env_entry = &registry->Find(PluginKind::kEnv, config.env.name);
   env_values = registry->Resolve(*env_entry, config.env.settings);
   agent_entry = &registry->Find(PluginKind::kAgent, config.agent.name);
@@ -273,6 +296,7 @@ void Trainer::Impl::Build() {
 
   // A boundary and its interventions per training env; never on the evaluation env.
   for (int i = 0; i < num_envs; ++i) guards.push_back(&guard_factory->Make(*envs[i], env_who));
+  tables.has_schedule = has_schedule();
   agent->Initialize({envs[0]->observation_space(), envs[0]->action_space(),
                      DeriveSeed(config.seed, kAgentSeedStream), config.steps, config.threads});
   state.running.assign(num_envs, EpisodeTotals{});
@@ -314,6 +338,9 @@ void Trainer::Impl::WriteConfig() const {
   r.threads = config.threads;
   r.checkpoint_every = config.checkpoint_every;
   r.num_envs = num_envs;
+  for (const auto& sc : config.schedules) r.schedules.emplace_back(sc.key, sc.Text());
+  if (config.boundary_off_when) r.boundary_off_when = config.boundary_off_when->Text();
+  r.format = has_schedule() ? kRunFormat : kRunFormatWithoutSchedules;
   for (const auto& f : config.plugin_files) r.plugin_files.push_back(f.string());
   r.provenance = CurrentProvenance();
   folder.WriteConfig(r);
@@ -337,7 +364,80 @@ bool Trainer::Impl::Evaluate(const std::atomic<int>* stop) {
   if (!state.steps_to_threshold && row.mean_return >= threshold) {
     state.steps_to_threshold = state.step;
   }
+  MaybeTakeBoundaryOff(row.mean_return);
   return true;
+}
+
+void Trainer::Impl::ApplySchedule() {
+  if (config.schedules.empty()) return;
+  // The values move only at multiples of kScheduleEvery: read them once per multiple.
+  if (state.step / kScheduleEvery == schedule_quantum) return;
+  schedule_quantum = state.step / kScheduleEvery;
+  const auto values = ScheduledValues(config, state.step);
+  if (values == state.scheduled) return;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (k < state.scheduled.size() && state.scheduled[k] == values[k]) continue;
+    // Once the boundary is off, only the env's values still act.
+    if (state.boundary_off && values[k].first.rfind("env.", 0) != 0) continue;
+    tables.schedule.push_back(RunFolder::Format(
+        ScheduleRow{state.step, values[k].first, ScheduleValueText(values[k].second)}));
+  }
+  state.scheduled = values;
+  // The guards take the new values at once; an env instance at the end of its episode.
+  if (!state.boundary_off) RebuildGuards();
+}
+
+void Trainer::Impl::MaybeTakeBoundaryOff(double mean) {
+  if (!config.boundary_off_when || state.boundary_off || !config.boundary_off_when->Met(mean)) {
+    return;
+  }
+  state.boundary_off = true;
+  tables.schedule.push_back(RunFolder::Format(ScheduleRow{state.step, "boundary", "off"}));
+  RebuildGuards();
+}
+
+bool Trainer::Impl::has_env_schedule() const {
+  return std::any_of(config.schedules.begin(), config.schedules.end(),
+                     [](const Schedule& s) { return s.key.rfind("env.", 0) == 0; });
+}
+
+std::vector<std::pair<std::string, double>> Trainer::Impl::EnvScheduled() const {
+  std::vector<std::pair<std::string, double>> env;
+  for (const auto& kv : state.scheduled) {
+    if (kv.first.rfind("env.", 0) == 0) env.push_back(kv);
+  }
+  return env;
+}
+
+void Trainer::Impl::RebuildEnv(int i, const std::vector<std::pair<std::string, double>>& values) {
+  const Settings settings = WithSchedule(config, values, false).env.settings;
+  envs[i] =
+      Registry::CreateFrom<PluginKind::kEnv>(*env_entry, registry->Resolve(*env_entry, settings));
+  state.env_scheduled.resize(static_cast<std::size_t>(num_envs));
+  state.env_scheduled[static_cast<std::size_t>(i)] = values;
+}
+
+void Trainer::Impl::StartEnvSchedule() {
+  if (!has_env_schedule()) return;
+  for (int i = 0; i < num_envs; ++i) RebuildEnv(i, EnvScheduled());
+  RebuildGuards();
+}
+
+bool Trainer::Impl::TakeEnvSchedule(int i) {
+  if (!has_env_schedule()) return false;
+  const auto want = EnvScheduled();
+  if (want == state.env_scheduled.at(static_cast<std::size_t>(i))) return false;
+  RebuildEnv(i, want);
+  RebuildGuards();
+  return true;
+}
+
+void Trainer::Impl::RebuildGuards() {
+  const RunConfig c = WithSchedule(config, state.scheduled, state.boundary_off);
+  auto made = std::make_unique<GuardFactory>(*registry, c.boundary, c.interventions,
+                                             c.intervention_settings);
+  for (int i = 0; i < num_envs; ++i) guards[i] = &made->Make(*envs[i], env_who);
+  scheduled_guards = std::move(made);
 }
 
 void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
@@ -362,6 +462,7 @@ void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   s.episode_rows = static_cast<std::int64_t>(tables.episodes.size());
   s.eval_rows = static_cast<std::int64_t>(tables.eval.size());
   s.update_rows = static_cast<std::int64_t>(tables.updates.size());
+  s.schedule_rows = static_cast<std::int64_t>(tables.schedule.size());
   s.observations.clear();
   for (Eigen::Index c = 0; c < obs.cols(); ++c) {
     s.observations.emplace_back(obs.col(c).data(), obs.col(c).data() + obs.rows());
@@ -381,6 +482,11 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
   SPOTTER_THROW_UNLESS(s.running.size() == static_cast<std::size_t>(num_envs), Error,
                        "checkpoint '" + where.string() + "' is for another num_envs");
   agent->Load(RunFolder::AgentDir(where));
+  if (has_env_schedule()) {
+    SPOTTER_THROW_UNLESS(s.env_scheduled.size() == static_cast<std::size_t>(num_envs), Error,
+                         "checkpoint '" + where.string() + "' lacks the env values per env");
+    for (int i = 0; i < num_envs; ++i) RebuildEnv(i, s.env_scheduled[static_cast<std::size_t>(i)]);
+  }
   if (s.exact) {
     SPOTTER_THROW_UNLESS(s.observations.size() == static_cast<std::size_t>(num_envs), Error,
                          "checkpoint '" + where.string() + "' lacks an observation per env");
@@ -407,7 +513,8 @@ void Trainer::Impl::LoadCheckpoint(const fs::path& where) {
                 std::to_string(config.eval_episodes));
   }
   state = s;
-  tables = folder.ReadTables(s);
+  tables = folder.ReadTables(s, has_schedule());
+  if (has_schedule()) RebuildGuards();
 }
 
 void Trainer::Impl::WriteSummary(double wall) const {
@@ -463,7 +570,13 @@ void Trainer::Impl::StepAll() {
     state.running[i].Add(result, &rec);
     if (result.terminated || result.truncated) {
       RecordEpisode(i, state.step + i + 1);
-      CallPlugin(env_who, "Reset", [&] { envs[i]->Reset(std::nullopt, first); });
+      // An instance rebuilt with new env values starts a random stream of its own.
+      std::optional<std::uint64_t> seed;
+      if (TakeEnvSchedule(i)) {
+        seed = DeriveSeed(DeriveSeed(config.seed, kEnvSeedStream + i),
+                          static_cast<std::uint64_t>(state.episodes));
+      }
+      CallPlugin(env_who, "Reset", [&] { envs[i]->Reset(seed, first); });
       CheckStep(env_who, "Reset", first, 0.0, obs.rows());
       after.col(i) = first;
     } else {
@@ -502,6 +615,8 @@ Trainer::Trainer(const Registry& registry, RunConfig config, fs::path out) : Tra
                      "' already holds a run; continue it with --resume, or choose another --out");
   }
   impl_->Build();
+  impl_->ApplySchedule();
+  impl_->StartEnvSchedule();
   impl_->ResetEnvs();
   impl_->WriteConfig();
 }
@@ -537,6 +652,11 @@ std::unique_ptr<Trainer> Trainer::Resume(const Registry& registry, fs::path out,
     // same numbers as a fresh run); the tables are rewritten at its first checkpoint.
     s.warnings.push_back("run folder '" + out.string() +
                          "' has no checkpoint yet: the run starts again from step 0");
+    if (s.has_schedule()) {  // as a fresh run: the values at step 0 before the first reset
+      s.ApplySchedule();
+      s.StartEnvSchedule();
+      s.ResetEnvs();
+    }
   }
   if (steps) s.WriteConfig();
   return t;
@@ -559,7 +679,10 @@ bool Trainer::Impl::Loop(const std::atomic<int>* stop, std::int64_t stop_at_step
   // A run stopped during an evaluation resumes with that evaluation, before its next step.
   bool step_first = !st.eval_pending;
   while (!step_first || st.step < config.steps) {
-    if (step_first) StepAll();
+    if (step_first) {
+      ApplySchedule();
+      StepAll();
+    }
     step_first = true;
     // Evaluation, checkpoints, progress and stop requests.
     bool evaluated = false;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "cli_util.h"
 
@@ -52,6 +53,21 @@ TEST(Compare, GroupsByTheFullSettingAndNamesWhatDiffers) {
   for (const auto& line : lines) medians += line.find("seeds reached it") != std::string::npos;
   EXPECT_EQ(medians, 2) << o.out;
   EXPECT_THAT(o.out, HasSubstr("no baseline"));
+  // Falls: the run's terminated episodes (column 8 of episodes.csv), counted from the file; the
+  // random agent never reaches 475, so its falls to the threshold are not reached either.
+  int falls = 0;
+  const auto rows = SplitLines(Slurp(PoleRing() / "episodes.csv"));
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    std::stringstream row(rows[k]);
+    std::string cell;
+    for (int c = 0; c < 8; ++c) std::getline(row, cell, ',');
+    falls += cell == "1";
+  }
+  ASSERT_GT(falls, 0);
+  const std::string n = std::to_string(falls) + ".0";
+  EXPECT_THAT(o.out, HasSubstr("falls to threshold not reached [not reached, not reached], "
+                               "falls, whole run " +
+                               n + " [" + n + ", " + n + "]"));
 }
 
 TEST(Compare, RatioToTheBaselineOfTheSameTraining) {
@@ -59,10 +75,12 @@ TEST(Compare, RatioToTheBaselineOfTheSameTraining) {
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr("settings differ in: boundary"));
   EXPECT_THAT(o.out, HasSubstr("  no boundary "));
-  // Random never reaches 475: both not reached, the ratio inf/inf = 1.
+  // Random never reaches 475: neither the ring nor its baseline, so there is no ratio (not 1):
+  // every resample's baseline median is not reached.
   EXPECT_THAT(o.out, HasSubstr("cartpole: threshold 475 (the env's reward_threshold in "
                                "summary.json)"));
-  EXPECT_THAT(o.out, HasSubstr("ratio to no boundary 1.00 [1.00, 1.00]  baseline not reached"));
+  EXPECT_THAT(o.out, HasSubstr("ratio to no boundary undefined [undefined, undefined] (baseline "
+                               "not reached in 100% of resamples)  baseline not reached"));
 }
 
 TEST(Compare, ThresholdReplacesTheEnvs) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace {
 
@@ -53,8 +54,10 @@ TEST(Statistics, BootstrapIntervalsByHand) {
   EXPECT_EQ(r.low, 0.5);
   EXPECT_EQ(r.high, 0.5);
   EXPECT_EQ(Ratio(kInf, 1000), kInf);
-  EXPECT_EQ(Ratio(1000, kInf), 0);
-  EXPECT_EQ(Ratio(kInf, kInf), 1);
+  // A baseline that never reached the threshold gives no ratio, whatever the setting did.
+  EXPECT_TRUE(std::isnan(Ratio(1000, kInf)));
+  EXPECT_TRUE(std::isnan(Ratio(kInf, kInf)));
+  EXPECT_EQ(r.undefined, 0);
   const Estimate none = BootstrapMedian({}, 1);
   EXPECT_TRUE(std::isnan(none.value));
 }
@@ -99,6 +102,33 @@ TEST(Statistics, RunMetricsByHand) {
   EXPECT_TRUE(std::isnan(empty.contacts_early));
 }
 
+EpisodeRow Ended(std::int64_t step, bool terminated, bool truncated) {
+  EpisodeRow r;
+  r.step = step;
+  r.totals.terminated = terminated;
+  r.totals.truncated = truncated;
+  return r;
+}
+
+TEST(Statistics, FallsAreTerminatedEpisodesUpToTheThreshold) {
+  // Threshold 475 first reached at 3000. Falls: the terminated episodes (also one terminated at
+  // its time limit), not those only truncated.
+  const std::vector<EvalRow> eval = {Eval(1000, 100), Eval(3000, 500), Eval(4000, 500)};
+  const std::vector<EpisodeRow> episodes = {Ended(500, true, false),  Ended(1200, false, true),
+                                            Ended(2000, true, true),  Ended(3000, true, false),
+                                            Ended(3500, true, false), Ended(3900, false, true)};
+  const RunMetrics m = ComputeRunMetrics(eval, episodes, 4000, 475);
+  EXPECT_EQ(m.falls_to_threshold, 3);  // 500, 2000, and 3000 (the step of the evaluation)
+  EXPECT_EQ(m.falls, 4);
+  // Never reached: the falls to it are as unbounded as the steps; the run's falls are counted.
+  const RunMetrics never = ComputeRunMetrics(eval, episodes, 4000, 501);
+  EXPECT_EQ(never.falls_to_threshold, kInf);
+  EXPECT_EQ(never.falls, 4);
+  const RunMetrics none = ComputeRunMetrics(eval, {}, 4000, 475);
+  EXPECT_EQ(none.falls_to_threshold, 0);
+  EXPECT_EQ(none.falls, 0);
+}
+
 TEST(Statistics, ANonFiniteReturnNeverReachesAThreshold) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -108,6 +138,26 @@ TEST(Statistics, ANonFiniteReturnNeverReachesAThreshold) {
   EXPECT_EQ(*m.steps_to_threshold, 3000);
   EXPECT_FALSE(ComputeRunMetrics({Eval(1000, inf)}, {}, 4000, 475).steps_to_threshold);
   EXPECT_FALSE(ComputeRunMetrics({Eval(1000, inf)}, {}, 4000, inf).steps_to_threshold);
+}
+
+TEST(Statistics, ARatioWhoseBaselineIsNotReachedIsUndefinedNotZero) {
+  // Baseline seeds 2000 and never: a resample's median is 2000 only when both draws are the
+  // 2000 seed (p 1/4), so about 75% of the resamples have no ratio. They sort below every
+  // number: the low bound is undefined, the high bound is 1000/2000.
+  const Estimate r = BootstrapRatio({1000, 1000, 1000}, {2000, kInf}, 5);
+  EXPECT_TRUE(std::isnan(r.value));  // the baseline's median is not reached
+  EXPECT_TRUE(std::isnan(r.low));
+  EXPECT_EQ(r.high, 0.5);
+  EXPECT_NEAR(r.undefined, 0.75, 0.02);
+  // A few undefined resamples (under 2.5%) leave both bounds numbers; their share is kept.
+  std::vector<double> base(9, 2000.0);
+  base.push_back(kInf);  // the median is not reached only if 5 of 10 draws are this seed
+  const Estimate few = BootstrapRatio({1000, 1000, 1000}, base, 6);
+  EXPECT_EQ(few.value, 0.5);
+  EXPECT_EQ(few.low, 0.5);
+  EXPECT_EQ(few.high, 0.5);
+  EXPECT_GT(few.undefined, 0);
+  EXPECT_LT(few.undefined, 0.025);
 }
 
 }  // namespace

@@ -80,6 +80,7 @@ struct SettingGroup {
   // ---- Statistics over the complete runs.
   std::vector<RunMetrics> metrics;                 ///< Per run, in the order of `runs`.
   Estimate steps, auc, final_return, early, late;  ///< Medians with bootstrap intervals.
+  Estimate falls_to_threshold, falls;              ///< The same, of the falls (RunMetrics).
   int reached = 0;                                 ///< Runs that reached the threshold.
   int baseline_group = -1;  ///< Index of its no-boundary baseline in Experiment::groups.
   Estimate ratio;           ///< Steps to threshold over the baseline's.
@@ -145,16 +146,20 @@ inline constexpr Column kSeeds{"seeds", "seeds"};
 inline constexpr Column kReached{"reached", "reached"};
 inline constexpr Column kSteps{"steps_to_threshold", "steps to threshold"};
 inline constexpr Column kRatio{"ratio_to_baseline", "ratio to no boundary"};
+/// The share of the ratio's resamples whose baseline median was not reached (no ratio).
+inline constexpr Column kRatioUndefined{"ratio_undefined", "baseline not reached in resamples"};
 inline constexpr Column kVerdict{"verdict", "verdict"};
 inline constexpr Column kAuc{"auc", "AUC"};
 inline constexpr Column kFinal{"final_return", "final eval return"};
 inline constexpr Column kEarly{"contacts_early", "contacts/episode, first 10%"};
 inline constexpr Column kLate{"contacts_late", "contacts/episode, last 10%"};
+inline constexpr Column kFallsToThreshold{"falls_to_threshold", "falls to threshold"};
+inline constexpr Column kFalls{"falls", "falls, whole run"};
 }  // namespace column
 
 /// report.csv's header: env, setting, setting_id, baseline, seeds, incomplete, reached,
 /// threshold, then each estimate as VALUE,VALUE_low,VALUE_high (the ratio's as ratio_low and
-/// ratio_high), verdict after the ratio.
+/// ratio_high, then ratio_undefined), verdict after the ratio.
 SPOTTER_API std::vector<std::string> ReportCsvHeader();
 
 }  // namespace spotter
