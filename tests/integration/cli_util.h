@@ -38,6 +38,13 @@ inline fs::path Scratch() {
   return dir;
 }
 
+/// Scratch() / name, emptied: a run folder no earlier test left behind.
+inline fs::path FreshDir(const std::string& name) {
+  const fs::path dir = Scratch() / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
 /// Runs `spotter ARGS` through the shell; stdout and stderr are captured apart.
 inline Output Spotter(const std::string& args) {
   const fs::path out = Scratch() / "stdout", err = Scratch() / "stderr";

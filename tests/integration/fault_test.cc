@@ -20,11 +20,7 @@ namespace {
 using namespace spotter::testing;
 using ::testing::HasSubstr;
 
-fs::path RunDir(const std::string& name) {
-  const fs::path dir = Scratch() / ("fault_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path RunDir(const std::string& name) { return FreshDir("fault_" + name); }
 
 /// A training run of `env` with `agent`, short and with many checkpoints.
 std::string Train(const fs::path& out, const std::string& agent = "random",

@@ -15,11 +15,7 @@ using ::testing::HasSubstr;
 
 const fs::path kFixtures = SPOTTER_FIXTURE_DIR;
 
-fs::path RunDir(const std::string& name) {
-  const fs::path dir = Scratch() / ("run_folder_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path RunDir(const std::string& name) { return FreshDir("run_folder_" + name); }
 
 std::string Train(const fs::path& out, const std::string& extra) {
   return "train --env cartpole --agent random --steps 4000 --eval-every 1000 --seed 5 --out '" +

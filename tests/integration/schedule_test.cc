@@ -17,11 +17,7 @@ namespace {
 using namespace spotter::testing;
 using ::testing::HasSubstr;
 
-fs::path RunDir(const std::string& name) {
-  const fs::path dir = Scratch() / name;
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path RunDir(const std::string& name) { return FreshDir(name); }
 
 std::string Train(const fs::path& out, const std::string& extra) {
   return "train --env cartpole --agent random --boundary ring-angle --steps 5000 --seed 3 "
