@@ -3,7 +3,35 @@
 #include <algorithm>
 #include <cmath>
 
+#include "spotter/error.h"
+
 namespace spotter::agents::common {
+
+SpaceSizes ReadSpaces(const std::string& who, const AgentSetup& setup) {
+  const auto* obs_box = std::get_if<Box>(&setup.observation_space);
+  if (obs_box == nullptr) {
+    throw CompatibilityError(who + ": observation space " + Describe(setup.observation_space) +
+                             " is not supported; use a Box");
+  }
+  SpaceSizes out;
+  out.observation = static_cast<int>(obs_box->size());
+  if (const auto* d = std::get_if<Discrete>(&setup.action_space)) {
+    out.space.discrete_start = d->start;
+    out.outputs = static_cast<int>(d->n);
+  } else {
+    const auto& box = std::get<Box>(setup.action_space);
+    out.space.discrete = false;
+    out.space.low = box.low;
+    out.space.high = box.high;
+    out.outputs = static_cast<int>(box.size());
+  }
+  if (out.observation == 0 || out.outputs == 0) {
+    throw CompatibilityError(who + ": empty observation or action space (" +
+                             Describe(setup.observation_space) + ", " +
+                             Describe(setup.action_space) + ")");
+  }
+  return out;
+}
 namespace {
 
 constexpr double kHalfLog2Pi = 0.91893853320467274178;  // 0.5 * log(2 pi)

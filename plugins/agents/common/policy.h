@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 
+#include "spotter/agent.h"
 #include "spotter/rng.h"
 
 namespace spotter::agents::common {
@@ -16,6 +18,16 @@ struct PolicySpace {
   std::int64_t discrete_start = 0;  ///< Discrete: the first action's value.
   Eigen::VectorXd low, high;        ///< Box: the bounds the returned action is clipped to.
 };
+
+/// What an actor-critic takes from an agent's spaces: `space`, the Box observation's size and the
+/// actor's outputs (Discrete: one logit per action; Box: one mean per entry).
+struct SpaceSizes {
+  PolicySpace space;
+  int observation = 0, outputs = 0;
+};
+/// @throws CompatibilityError naming `who` for an observation space that is not a Box, or an
+/// empty observation or action space.
+SpaceSizes ReadSpaces(const std::string& who, const AgentSetup& setup);
 
 /// The action for actor output `out` (logits, or the Gaussian mean with `log_std`, one entry per
 /// action entry): the mode when `deterministic`, else a draw from `rng` (Categorical: an

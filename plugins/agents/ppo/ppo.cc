@@ -137,31 +137,11 @@ void Ppo::RequireInitialized(const char* call) const {
 }
 
 void Ppo::Initialize(const AgentSetup& setup) {
-  const auto* obs_box = std::get_if<Box>(&setup.observation_space);
-  if (obs_box == nullptr) {
-    throw CompatibilityError(std::string(kWho) + ": observation space " +
-                             Describe(setup.observation_space) + " is not supported; use a Box");
-  }
-  obs_size_ = static_cast<int>(obs_box->size());
-  int outputs = 0;
-  if (const auto* d = std::get_if<Discrete>(&setup.action_space)) {
-    discrete_ = true;
-    space_.discrete = true;
-    space_.discrete_start = d->start;
-    outputs = static_cast<int>(d->n);
-  } else {
-    const auto& box = std::get<Box>(setup.action_space);
-    discrete_ = false;
-    space_.discrete = false;
-    space_.low = box.low;
-    space_.high = box.high;
-    outputs = static_cast<int>(box.size());
-  }
-  if (obs_size_ == 0 || outputs == 0) {
-    throw CompatibilityError(std::string(kWho) + ": empty observation or action space (" +
-                             Describe(setup.observation_space) + ", " +
-                             Describe(setup.action_space) + ")");
-  }
+  const common::SpaceSizes sizes = common::ReadSpaces(kWho, setup);
+  space_ = sizes.space;
+  discrete_ = space_.discrete;
+  obs_size_ = sizes.observation;
+  const int outputs = sizes.outputs;
   ppo::SetThreads(setup.threads);
   eigen_.set_parallel(eigen_backend_ && setup.threads >= 2);
 

@@ -309,29 +309,10 @@ void Trpo::RequireInitialized(const char* call) const {
 }
 
 void Trpo::Initialize(const AgentSetup& setup) {
-  const auto* obs_box = std::get_if<Box>(&setup.observation_space);
-  if (obs_box == nullptr) {
-    throw CompatibilityError(std::string(kWho) + ": observation space " +
-                             Describe(setup.observation_space) + " is not supported; use a Box");
-  }
-  obs_size_ = static_cast<int>(obs_box->size());
-  int outputs = 0;
-  space_ = common::PolicySpace{};
-  if (const auto* d = std::get_if<Discrete>(&setup.action_space)) {
-    space_.discrete_start = d->start;
-    outputs = static_cast<int>(d->n);
-  } else {
-    const auto& box = std::get<Box>(setup.action_space);
-    space_.discrete = false;
-    space_.low = box.low;
-    space_.high = box.high;
-    outputs = static_cast<int>(box.size());
-  }
-  if (obs_size_ == 0 || outputs == 0) {
-    throw CompatibilityError(std::string(kWho) + ": empty observation or action space (" +
-                             Describe(setup.observation_space) + ", " +
-                             Describe(setup.action_space) + ")");
-  }
+  const common::SpaceSizes sizes = common::ReadSpaces(kWho, setup);
+  space_ = sizes.space;
+  obs_size_ = sizes.observation;
+  const int outputs = sizes.outputs;
   common::SingleThreadBlas();
   rng_.Seed(setup.seed);
   layout_ = common::MakeNetLayout(obs_size_, outputs, space_.discrete, hidden_, activation_);
