@@ -119,8 +119,8 @@ add_dependencies(fault_tests spotter ${fixture_targets})
 gtest_discover_tests(fault_tests TEST_PREFIX "fault." DISCOVERY_MODE PRE_TEST)
 
 add_executable(run_folder_tests integration/run_folder_test.cc)
-target_link_libraries(run_folder_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(run_folder_tests PRIVATE spotter_core spotter_warnings GTest::gtest_main
+                      GTest::gmock nlohmann_json::nlohmann_json)
 target_compile_definitions(run_folder_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>"
                            SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SPOTTER_FIXTURE_DIR="${SPOTTER_FIXTURE_DIR}")

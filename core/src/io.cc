@@ -15,6 +15,9 @@ namespace spotter {
 namespace fs = std::filesystem;
 namespace {
 
+/// DeferredSync objects alive on this thread.
+thread_local int deferred_syncs = 0;
+
 fs::path TempPathFor(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
   return path.parent_path() / ("." + path.filename().string() + ".tmp." +
@@ -76,13 +79,31 @@ void AtomicFile::Commit() {
     committed_ = true;  // written through: nothing to sync or rename
     return;
   }
-  if (const int sync_err = SyncFile(temp_); sync_err != 0) {
-    throw Error("cannot write '" + path_.string() + "': " + std::strerror(sync_err));
+  if (deferred_syncs == 0) {
+    if (const int sync_err = SyncFile(temp_); sync_err != 0) {
+      throw Error("cannot write '" + path_.string() + "': " + std::strerror(sync_err));
+    }
   }
   std::error_code ec;
   fs::rename(temp_, path_, ec);
   if (ec) throw Error("cannot write '" + path_.string() + "': " + ec.message());
   committed_ = true;
+}
+
+DeferredSync::DeferredSync(fs::path dir) : dir_(std::move(dir)) { ++deferred_syncs; }
+
+DeferredSync::~DeferredSync() {
+  if (active_) --deferred_syncs;
+}
+
+void DeferredSync::Finish() {
+  if (!active_) return;
+  active_ = false;
+  --deferred_syncs;
+  const int fd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY);
+  int err = fd < 0 ? errno : (::syncfs(fd) == 0 ? 0 : errno);
+  if (fd >= 0 && ::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) throw Error("cannot write '" + dir_.string() + "': " + std::strerror(err));
 }
 
 std::string ReadTextFile(const fs::path& file, const std::string& who) {

@@ -887,6 +887,31 @@ std::string FileHash(const fs::path& file) {
   return Hex64(h);
 }
 
+std::string LibraryHash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";
+  constexpr std::uint64_t kPrime = 0x100000001b3ULL;
+  std::uint64_t h = kFnv1a64Basis;
+  alignas(8) char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    const auto n = static_cast<std::size_t>(in.gcount());
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, buf + i, 8);
+      h = (h ^ word) * kPrime;
+    }
+    // Only the file's last read can end off a word: 65536 is a multiple of 8.
+    for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * kPrime;
+  }
+  return "w:" + Hex64(h);
+}
+
+bool SameLibrary(const fs::path& file, const std::string& recorded) {
+  const bool words = recorded.rfind("w:", 0) == 0;
+  return (words ? LibraryHash(file) : FileHash(file)) == recorded;
+}
+
 Provenance CurrentProvenance() {
   Provenance p;
   p.commit = SPOTTER_GIT_COMMIT;

@@ -179,7 +179,7 @@ PluginRecord Record(const PluginEntry& entry, const ParamValues& values) {
   p.name = entry.name;
   p.version = entry.version;
   p.file = entry.file.string();
-  p.file_hash = FileHash(entry.file);
+  p.file_hash = LibraryHash(entry.file);
   p.params = values.items();
   return p;
 }
@@ -189,8 +189,7 @@ PluginRecord Record(const PluginEntry& entry, const ParamValues& values) {
 void CheckUnchanged(const Registry& registry, PluginKind kind, const PluginRecord& r, bool allow,
                     std::vector<std::string>& warnings) {
   const PluginEntry& now = registry.Find(kind, r.name);
-  const std::string hash = FileHash(now.file);
-  if (r.file_hash.empty() || hash == r.file_hash) return;
+  if (r.file_hash.empty() || SameLibrary(now.file, r.file_hash)) return;
   const std::string what = Who(kind, r.name) + " changed since the run began (" + r.version +
                            " in '" + r.file + "', now " + now.version + " in '" +
                            now.file.string() + "', another build)";
@@ -511,6 +510,8 @@ void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   const auto started = Clock::now();
   // Written beside its final place, then swapped in: a checkpoint is whole or absent.
   const fs::path tmp = folder.BeginCheckpoint(name);
+  // Its files reach the disk together, before the swap (one flush, not one per file).
+  DeferredSync sync(tmp);
   agent->Save(RunFolder::AgentDir(tmp));
   RunFolder::FaultPoint();
   bool exact = true;
@@ -540,6 +541,7 @@ void Trainer::Impl::Checkpoint(const std::string& name, double wall_seconds) {
   // The tables first, then the swap: at every instant the tables hold at least the rows of
   // every checkpoint on disk, and a resume reads only the rows its checkpoint recorded.
   folder.WriteTables(tables);
+  sync.Finish();
   folder.CommitCheckpoint(name);
   state.checkpoint_seconds += Since(started);
 }

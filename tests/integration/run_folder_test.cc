@@ -6,12 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
+#include "spotter/run_folder.h"
 
 namespace {
 
 using namespace spotter::testing;
 using json = nlohmann::json;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const fs::path kFixtures = SPOTTER_FIXTURE_DIR;
 
@@ -36,8 +38,24 @@ TEST(RunFolder, ConfigRecordsFormatAndProvenance) {
   EXPECT_FALSE(j["provenance"]["commit"].get<std::string>().empty());
   EXPECT_THAT(std::vector<std::string>({"avx512", "avx2", "generic"}),
               ::testing::Contains(j["provenance"]["cpu_isa"].get<std::string>()));
-  EXPECT_EQ(j["env"]["file_hash"].get<std::string>().size(), 16u);
-  EXPECT_EQ(j["agent"]["file_hash"].get<std::string>().size(), 16u);
+  for (const char* kind : {"env", "agent"}) {
+    const std::string hash = j[kind]["file_hash"];
+    EXPECT_EQ(hash, spotter::LibraryHash(j[kind]["file"].get<std::string>())) << kind;
+    EXPECT_EQ(hash.size(), 18u) << hash;  // "w:" and 16 hex digits
+  }
+}
+
+TEST(RunFolder, AFolderThatRecordedTheBytewiseHashResumesWithoutAWarning) {
+  const auto out = RunDir("bytewise");
+  ASSERT_EQ(Spotter(Train(out, "--stop-at-step 2000")).code, 3);
+  EditConfig(out, [](json& j) {  // what config.json held before LibraryHash
+    for (const char* kind : {"env", "agent"}) {
+      j[kind]["file_hash"] = spotter::FileHash(j[kind]["file"].get<std::string>());
+    }
+  });
+  const auto r = Spotter("train --resume '" + out.string() + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, Not(HasSubstr("changed since the run began")));
 }
 
 TEST(RunFolder, FoldersOfTheFirstFormatResumeToTheSameNumbers) {
@@ -88,7 +106,7 @@ TEST(RunFolder, NotARunFolderIsTheSameMessageEverywhere) {
 TEST(RunFolder, ResumeRefusesAPluginThatChangedUnlessAllowed) {
   const auto out = RunDir("changed");
   ASSERT_EQ(Spotter(Train(out, "--stop-at-step 2000")).code, 3);
-  EditConfig(out, [](json& j) { j["env"]["file_hash"] = "0000000000000000"; });
+  EditConfig(out, [](json& j) { j["env"]["file_hash"] = "w:0000000000000000"; });
   const auto refused = Spotter("train --resume '" + out.string() + "'");
   EXPECT_EQ(refused.code, 2);
   EXPECT_EQ(Lines(refused.err), 1) << refused.err;

@@ -8,6 +8,7 @@
 
 #include "spotter/error.h"
 #include "spotter/io.h"
+#include "spotter/run_folder.h"
 
 namespace spotter {
 namespace {
@@ -92,6 +93,55 @@ TEST(AtomicFile, ANoSpaceFailureSaysSoAndNamesTheFile) {
 TEST(AtomicFile, ADeviceIsWrittenThroughNotReplaced) {
   WriteFileAtomic("/dev/null", "nothing\n");
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
+TEST(DeferredSync, WritesInsideItAreInPlaceAndWholeBeforeFinish) {
+  const auto dir = FreshDir("deferred_sync");
+  {
+    DeferredSync sync(dir);
+    WriteFileAtomic(dir / "a.txt", "old");
+    WriteFileAtomic(dir / "a.txt", "new");
+    WriteFileAtomic(dir / "b.txt", "b");
+    EXPECT_EQ(Read(dir / "a.txt"), "new");
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+    sync.Finish();
+    sync.Finish();  // a second Finish does nothing
+  }
+  WriteFileAtomic(dir / "c.txt", "after");  // outside a scope again
+  EXPECT_EQ(Read(dir / "c.txt"), "after");
+}
+
+TEST(DeferredSync, AFolderThatIsGoneNamesIt) {
+  const auto dir = FreshDir("deferred_gone") / "gone";
+  DeferredSync sync(dir);
+  try {
+    sync.Finish();
+    FAIL() << "syncing " << dir << " succeeded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write '" + dir.string() + "': No such file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LibraryHash, IsWordWiseFnv1a64WithItsTailBytewise) {
+  const auto dir = FreshDir("library_hash");
+  WriteFileAtomic(dir / "empty", "");
+  WriteFileAtomic(dir / "nine", "abcdefghi");
+  // FNV-1a 64 over the word 0x6867666564636261 ("abcdefgh", little-endian), then 'i'.
+  EXPECT_EQ(LibraryHash(dir / "empty"), "w:cbf29ce484222325");
+  EXPECT_EQ(LibraryHash(dir / "nine"), "w:e8f77a2949db571f");
+  EXPECT_EQ(FileHash(dir / "nine"), "fb321124e0e3a8cc");  // bytewise, as older runs recorded
+  EXPECT_EQ(LibraryHash(dir / "missing"), "");
+}
+
+TEST(LibraryHash, SameLibraryReadsEitherForm) {
+  const auto dir = FreshDir("same_library");
+  WriteFileAtomic(dir / "lib.so", "abcdefghi");
+  EXPECT_TRUE(SameLibrary(dir / "lib.so", "w:e8f77a2949db571f"));
+  EXPECT_TRUE(SameLibrary(dir / "lib.so", "fb321124e0e3a8cc"));
+  EXPECT_FALSE(SameLibrary(dir / "lib.so", "w:fb321124e0e3a8cc"));
+  EXPECT_FALSE(SameLibrary(dir / "lib.so", "e8f77a2949db571f"));
 }
 
 }  // namespace

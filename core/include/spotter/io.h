@@ -3,6 +3,7 @@
 // a partial one; an interrupted write leaves the old file untouched. An existing target that is
 // not a regular file (a device such as /dev/null or /dev/stdout, a FIFO) is written through,
 // never replaced. A failure names the file and the system's reason ("No space left on device").
+// Many files written together (a checkpoint) can share one flush to disk: see DeferredSync.
 #pragma once
 
 #include <filesystem>
@@ -39,6 +40,27 @@ class SPOTTER_API AtomicFile {
   std::filesystem::path temp_;
   std::ofstream out_;
   bool committed_ = false;
+};
+
+/// While one lives on a thread, the atomic writes of that thread (the host's and those of the
+/// plugins it calls, which write through WriteFileAtomic too) are renamed into place without
+/// their own fsync; Finish() then makes all of them durable at once with one syncfs() of the
+/// file system that holds `dir`. A checkpoint writes a dozen small files: one flush instead of a
+/// dozen. Every write stays atomic for a reader and against a killed process (rename() is);
+/// only the moment they reach the disk moves, and it is still before Finish() returns.
+class SPOTTER_API DeferredSync {
+ public:
+  explicit DeferredSync(std::filesystem::path dir);
+  ~DeferredSync();
+  DeferredSync(const DeferredSync&) = delete;
+  DeferredSync& operator=(const DeferredSync&) = delete;
+
+  /// Flushes the file system of `dir`. @throws Error naming `dir` with the system's reason.
+  void Finish();
+
+ private:
+  std::filesystem::path dir_;
+  bool active_ = true;
 };
 
 }  // namespace spotter
