@@ -4,7 +4,13 @@
 # 70% and 90% of that.
 #   spotter tune configs/tune/inverted-pendulum.yaml --jobs 2 --out tunes/inverted-pendulum
 #
-# Budget (not yet run as a tune): the paper grid's 200,000-step runs took about 8 s each (190
+# Run on the project's AMD EPYC (quiet, --jobs 2): 123 runs in 523 s. The pick, the 10.31 degree
+# ring with penalty 0, reached 950 in a median 18,750 steps on the 20 held-out seeds against
+# 20,000 without boundary: ratio 0.94 [0.75, 1.14], no clear difference; it falls less on the
+# way (660 [636, 680] terminated episodes against 734 [710, 786];
+# docs/reproduction/tune-inverted-pendulum.md).
+#
+# Budget, estimated before the run: the paper grid's 200,000-step runs took about 8 s each (190
 # runs in 13 min with --jobs 2, docs/reproduction.md). The stages:
 #   rung 1: 14 settings + baseline x 2 seeds x  50,000 steps = 30 runs,  1.5 M steps
 #   rung 2:  5 settings + baseline x 3 seeds x 100,000 steps = 18 runs,  1.8 M steps
