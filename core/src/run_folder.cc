@@ -876,35 +876,28 @@ void RunFolder::RemoveRunFiles() const {
   }
 }
 
-std::string FileHash(const fs::path& file) {
+namespace {
+
+/// `hash` over the file's bytes, read in pieces of 64 KiB (a whole number of words, as
+/// Fnv1a64Words needs), as hex; "" if the file cannot be read.
+std::string HashFile(const fs::path& file, std::uint64_t (*hash)(std::string_view, std::uint64_t)) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return "";
   std::uint64_t h = kFnv1a64Basis;
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    h = Fnv1a64(std::string_view(buf, static_cast<std::size_t>(in.gcount())), h);
+    h = hash(std::string_view(buf, static_cast<std::size_t>(in.gcount())), h);
   }
   return Hex64(h);
 }
 
+}  // namespace
+
+std::string FileHash(const fs::path& file) { return HashFile(file, Fnv1a64); }
+
 std::string LibraryHash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return "";
-  constexpr std::uint64_t kPrime = 0x100000001b3ULL;
-  std::uint64_t h = kFnv1a64Basis;
-  alignas(8) char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    const auto n = static_cast<std::size_t>(in.gcount());
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      std::uint64_t word = 0;
-      std::memcpy(&word, buf + i, 8);
-      h = (h ^ word) * kPrime;
-    }
-    // Only the file's last read can end off a word: 65536 is a multiple of 8.
-    for (; i < n; ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * kPrime;
-  }
-  return "w:" + Hex64(h);
+  const std::string hex = HashFile(file, Fnv1a64Words);
+  return hex.empty() ? hex : "w:" + hex;
 }
 
 bool SameLibrary(const fs::path& file, const std::string& recorded) {

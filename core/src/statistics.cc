@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -204,9 +205,19 @@ std::vector<double> HolmAdjust(const std::vector<double>& p) {
 std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t h) {
   for (unsigned char c : bytes) {
     h ^= c;
-    h *= 0x100000001b3ULL;
+    h *= kFnv1a64Prime;
   }
   return h;
+}
+
+std::uint64_t Fnv1a64Words(std::string_view bytes, std::uint64_t h) {
+  std::size_t i = 0;
+  for (; i + 8 <= bytes.size(); i += 8) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, bytes.data() + i, 8);
+    h = (h ^ word) * kFnv1a64Prime;
+  }
+  return Fnv1a64(bytes.substr(i), h);
 }
 
 std::string Hex64(std::uint64_t value) {

@@ -13,6 +13,14 @@ using namespace spotter;
 
 const double kInf = std::numeric_limits<double>::infinity();
 
+TEST(Statistics, Fnv1a64WordsTakesAWordAtATimeAndItsTailByteWise) {
+  // The word 0x6867666564636261 ("abcdefgh", little-endian), then 'i' byte-wise.
+  EXPECT_EQ(Fnv1a64Words(""), kFnv1a64Basis);
+  EXPECT_EQ(Fnv1a64Words("abcdefghi"), 0xe8f77a2949db571fULL);
+  EXPECT_EQ(Fnv1a64Words("i", Fnv1a64Words("abcdefgh")), Fnv1a64Words("abcdefghi"));
+  EXPECT_EQ(Fnv1a64Words("abcdefg"), Fnv1a64("abcdefg"));  // under a word: byte-wise
+}
+
 TEST(Statistics, Fnv1a64IsThePublishedFunction) {
   // FNV-1a 64 test vectors: the hash is the published function, not std::hash.
   EXPECT_EQ(Fnv1a64(""), 0xcbf29ce484222325ULL);

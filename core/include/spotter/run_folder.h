@@ -269,7 +269,7 @@ class SPOTTER_API RunFolder {
 SPOTTER_API std::string FileHash(const std::filesystem::path& file);
 /// The fingerprint of a plugin library that config.json records (PluginRecord::file_hash):
 /// "w:" and the hex FNV-1a 64 of the file's little-endian 8-byte words (its last bytes, fewer
-/// than 8, one by one), five times faster than FileHash on a 21 MB library (10 ms against 54),
+/// than 8, one by one), five times faster than FileHash on a 21 MB library (5 ms against 26),
 /// "" if unreadable.
 SPOTTER_API std::string LibraryHash(const std::filesystem::path& file);
 /// Whether `file` is the library a record fingerprinted: `recorded` in LibraryHash's form, or

@@ -75,9 +75,16 @@ SPOTTER_API double Ratio(double a, double b);
 
 /// FNV-1a's offset basis: the hash of no bytes.
 inline constexpr std::uint64_t kFnv1a64Basis = 0xcbf29ce484222325ULL;
+/// FNV-1a's 64-bit prime.
+inline constexpr std::uint64_t kFnv1a64Prime = 0x100000001b3ULL;
 /// 64-bit FNV-1a (the bootstrap seeds, the sweep's names, checkpoint and plugin file checksums);
 /// pass the hash of what came before as `h` to hash a stream in pieces.
 SPOTTER_API std::uint64_t Fnv1a64(std::string_view bytes, std::uint64_t h = kFnv1a64Basis);
+/// FNV-1a 64 over the little-endian 8-byte words of `bytes`, its last size % 8 bytes one by one:
+/// a multiply per word, not per byte (plugin libraries' fingerprints, spotter/run_folder.h). A
+/// stream hashed in pieces gives the whole's hash when every piece but the last is a whole
+/// number of words.
+SPOTTER_API std::uint64_t Fnv1a64Words(std::string_view bytes, std::uint64_t h = kFnv1a64Basis);
 /// 16 lowercase hex digits.
 SPOTTER_API std::string Hex64(std::uint64_t value);
 
