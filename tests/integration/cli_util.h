@@ -116,6 +116,14 @@ bool WaitUntil(Pred ready, std::chrono::seconds limit) {
   return true;
 }
 
+/// A `spotter train` that stops itself halfway (exit status 3): a random agent on cartpole,
+/// 4000 steps stopped at 2000, so `out` holds checkpoint 'latest' and no 'final'.
+inline std::string StoppedTrain(const fs::path& out) {
+  return "train --env cartpole --agent random --steps 4000 --eval-every 1000 --eval-episodes 2 "
+         "--stop-at-step 2000 --out '" +
+         out.string() + "'";
+}
+
 inline int Lines(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }

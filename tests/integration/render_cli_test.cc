@@ -124,11 +124,7 @@ TEST(RenderCli, RunFolderDrawsItsEvaluationEpisodesOrItsBoundary) {
   EXPECT_THAT(bad.err, HasSubstr("--env cannot go with --run"));
   // A run stopped before its end has no final checkpoint: one line naming it, exit 2.
   const fs::path stopped = FreshDir("render-run-stopped");
-  ASSERT_EQ(Spotter("train --env cartpole --agent random --steps 4000 --eval-every 1000 "
-                    "--eval-episodes 2 --stop-at-step 2000 --out '" +
-                    stopped.string() + "'")
-                .code,
-            3);
+  ASSERT_EQ(Spotter(StoppedTrain(stopped)).code, 3);
   const auto none =
       Spotter("render --run '" + stopped.string() + "' --out '" + (dir / "e.gif").string() + "'");
   EXPECT_EQ(none.code, 2);

@@ -109,11 +109,7 @@ TEST(Replay, WithBoundaryGuardsTheEpisodesByTheRunsBoundary) {
 
 TEST(Replay, LatestCheckpointOfAStoppedRun) {
   const fs::path out = FreshDir("replay_stopped");
-  ASSERT_EQ(Spotter("train --env cartpole --agent random --steps 4000 --eval-every 1000 "
-                    "--eval-episodes 2 --stop-at-step 2000 --out '" +
-                    out.string() + "'")
-                .code,
-            3);
+  ASSERT_EQ(Spotter(StoppedTrain(out)).code, 3);
   const auto final_one = Spotter(Rollout(out));
   EXPECT_EQ(final_one.code, 2);
   EXPECT_THAT(final_one.err, HasSubstr("has no checkpoint 'final'"));
