@@ -149,7 +149,8 @@ gtest_discover_tests(tune_tests TEST_PREFIX "tune." DISCOVERY_MODE PRE_TEST)
 # `spotter tune` end to end: a tiny tune through the real binary, rerun, bad input.
 add_executable(tune_cli_tests integration/tune_cli_test.cc)
 target_link_libraries(tune_cli_tests PRIVATE spotter_warnings GTest::gtest_main GTest::gmock)
-target_compile_definitions(tune_cli_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>")
+target_compile_definitions(tune_cli_tests PRIVATE SPOTTER_CLI="$<TARGET_FILE:spotter>"
+                           SPOTTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tune_cli_tests spotter)
 gtest_discover_tests(tune_cli_tests TEST_PREFIX "tune-cli." DISCOVERY_MODE PRE_TEST
                      PROPERTIES TIMEOUT 600)

@@ -148,6 +148,21 @@ TEST(Tune, ListShowsThePlanWithoutRunning) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+TEST(Tune, EveryShippedTuneFileIsAValidPlan) {
+  // --list resolves every setting of every stage against the plugins and plans the rungs: a
+  // shipped tune file that has rotted (a renamed parameter, a bad value) fails here, not an hour
+  // into a tune.
+  int files = 0;
+  for (const auto& file : fs::directory_iterator(fs::path(SPOTTER_SOURCE_DIR) / "configs/tune")) {
+    if (file.path().extension() != ".yaml") continue;
+    const auto o = Spotter("tune '" + file.path().string() + "' --list");
+    EXPECT_EQ(o.code, 0) << file.path() << ": " << o.err;
+    EXPECT_THAT(o.out, HasSubstr("# held-out: ")) << file.path();
+    ++files;
+  }
+  EXPECT_GE(files, 5);
+}
+
 TEST(Tune, BadInputIsOneLineAndExitTwo) {
   const fs::path dir = FreshDir("tune-bad");
   Write(dir / "overlap.yaml", TinyTune("heldout_seeds: [2, 3, 4]"));
