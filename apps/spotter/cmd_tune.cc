@@ -141,19 +141,25 @@ int RunRungs(const Registry& registry, const TuneFile& t, const SweepOptions& o,
 // ---- tune.md, tune.csv, winner.yaml
 
 std::string ObjectiveText(const TuneFile& t, double threshold) {
+  const std::string auc = "AUC (mean evaluation return over the run, unguarded evaluation";
+  const std::string steps =
+      "steps to " + FormatDouble(threshold) +
+      " on the unguarded evaluation, the mean over seeds; a run not reaching it counts as " +
+      FormatDouble(t.unreached_factor) + " x its rung's steps";
   if (t.objective == tune::Objective::kAuc) {
-    return "AUC (mean evaluation return over the run, unguarded evaluation; higher is better)";
+    return auc + "; higher is better). Equal scores: the lower " + steps +
+           " (the tie-break column), then the grid's order";
   }
-  return "steps to " + FormatDouble(threshold) +
-         " on the unguarded evaluation, the mean over seeds; a run not reaching it counts as " +
-         FormatDouble(t.unreached_factor) + " x its rung's steps (lower is better)";
+  return steps + " (lower is better). Equal scores: the higher " + auc +
+         ", the tie-break column), then the grid's order";
 }
 
 void RungMarkdown(std::ostringstream& md, std::size_t r, const RungRecord& rec) {
   md << "## Rung " << r + 1 << ": " << rec.rung.steps << " steps x " << rec.rung.seeds << " seeds, "
      << rec.stage.settings.size() - 1 << (rec.stage.settings.size() == 2 ? " setting" : " settings")
      << " and the baseline; kept " << rec.keep
-     << "\n\n| rank | setting | seeds | reached | score | kept |\n|---|---|---|---|---|---|\n";
+     << "\n\n| rank | setting | seeds | reached | score | tie-break | kept |\n"
+     << "|---|---|---|---|---|---|---|\n";
   std::vector<const SettingScore*> order;
   for (const auto& s : rec.scores) order.push_back(&s);
   std::stable_sort(order.begin(), order.end(), [](auto* a, auto* b) {
@@ -162,7 +168,8 @@ void RungMarkdown(std::ostringstream& md, std::size_t r, const RungRecord& rec) 
   for (const SettingScore* s : order) {
     md << "| " << (s->baseline ? std::string("–") : std::to_string(s->rank)) << " | " << s->label
        << " | " << s->seeds << " | " << s->reached << "/" << s->seeds << " | "
-       << TableNumber(s->score, rec.digits) << " | "
+       << TableNumber(s->score, rec.digits) << " | " << TableNumber(s->tiebreak, 1 - rec.digits)
+       << " | "
        << (s->baseline ? "reference"
            : s->kept   ? "yes"
                        : "no")
@@ -235,7 +242,7 @@ std::string TuneCsv(const TuneResult& res) {
   std::ostringstream csv;
   csv << "stage,steps,seeds,setting,setting_id,baseline,rank,kept,reached,score,"
          "steps_to_threshold,steps_low,steps_high,ratio,ratio_low,ratio_high,ratio_undefined,"
-         "p,p_holm,verdict,pick,falls_to_threshold,falls_low,falls_high\n";
+         "p,p_holm,verdict,pick,falls_to_threshold,falls_low,falls_high,tiebreak\n";
   for (std::size_t r = 0; r < res.rungs.size(); ++r) {
     const RungRecord& rec = res.rungs[r];
     for (std::size_t i = 0; i < rec.scores.size(); ++i) {
@@ -243,7 +250,7 @@ std::string TuneCsv(const TuneResult& res) {
       csv << "rung-" << r + 1 << ',' << rec.rung.steps << ',' << s.seeds << ','
           << CsvQuoted(s.label) << ',' << rec.stage.settings[i].id << ',' << (s.baseline ? 1 : 0)
           << ',' << (s.baseline ? "" : std::to_string(s.rank)) << ',' << (s.kept ? 1 : 0) << ','
-          << s.reached << ',' << Csv(s.score) << ",,,,,,,,,,,,,,\n";
+          << s.reached << ',' << Csv(s.score) << ",,,,,,,,,,,,,," << Csv(s.tiebreak) << '\n';
     }
   }
   for (std::size_t i = 0; i < res.rows.size(); ++i) {
@@ -259,7 +266,7 @@ std::string TuneCsv(const TuneResult& res) {
         << ',' << (b ? "," : Csv(h.test.p) + "," + Csv(h.p_holm)) << ','
         << CsvQuoted(b ? "baseline" : h.verdict) << ',' << (h.pick ? 1 : 0) << ','
         << Csv(h.falls_to_threshold.value) << ',' << Csv(h.falls_to_threshold.low) << ','
-        << Csv(h.falls_to_threshold.high) << '\n';
+        << Csv(h.falls_to_threshold.high) << ",\n";
   }
   return csv.str();
 }

@@ -390,6 +390,7 @@ std::vector<SettingScore> RankStage(const TuneFile& tune, const sweep::SweepFile
                                     const StageResult& result, std::int64_t steps,
                                     std::size_t keep) {
   std::vector<SettingScore> scores;
+  const bool lower = tune.objective == Objective::kSteps;
   const std::vector<int> origins = StageOrigins(tune, stage);
   for (std::size_t i = 0; i < stage.settings.size(); ++i) {
     const sweep::Setting& s = stage.settings[i];
@@ -400,17 +401,20 @@ std::vector<SettingScore> RankStage(const TuneFile& tune, const sweep::SweepFile
     sc.seeds = static_cast<int>(result.metrics[i].size());
     for (const auto& m : result.metrics[i]) sc.reached += m.steps_to_threshold ? 1 : 0;
     sc.score = Score(tune.objective, result.metrics[i], steps, tune.unreached_factor);
+    const Objective other = lower ? Objective::kAuc : Objective::kSteps;
+    sc.tiebreak = Score(other, result.metrics[i], steps, tune.unreached_factor);
     scores.push_back(sc);
   }
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < scores.size(); ++i) {
     if (!scores[i].baseline) order.push_back(i);
   }
-  const bool lower = tune.objective == Objective::kSteps;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const double x = scores[a].score, y = scores[b].score;
     if (x != y) return lower ? x < y : x > y;
-    return scores[a].setting < scores[b].setting;  // ties: setting order
+    const double u = scores[a].tiebreak, v = scores[b].tiebreak;  // the other objective
+    if (u != v) return lower ? u > v : u < v;
+    return scores[a].setting < scores[b].setting;  // then setting order
   });
   for (std::size_t r = 0; r < order.size(); ++r) {
     scores[order[r]].rank = static_cast<int>(r + 1);

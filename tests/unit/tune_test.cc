@@ -230,6 +230,41 @@ TEST(TuneRungs, SelectionIsDeterministicWithTiesBrokenBySettingOrder) {
   EXPECT_EQ(Kept(by_auc), (std::vector<int>{6, 1, 0}));
 }
 
+TEST(TuneRungs, EqualScoresAreBrokenByTheOtherObjective) {
+  // A rung too short for anyone to reach the threshold: every steps score is 2 x 1000, and the
+  // AUC decides (higher first), the grid's order only where the AUCs tie too.
+  const TuneFile t = ParseTuneText(TuneText(kGoodTune), "t.yaml");
+  std::vector<int> all;
+  for (const auto& s : t.sweep.settings) all.push_back(s.index);
+  const auto stage = RungSweep(t, 0, all);
+  const auto missed = [](double auc) {
+    RunMetrics m = Unreached();
+    m.auc = auc;
+    return m;
+  };
+  StageResult r;
+  r.metrics = {{missed(50), missed(50)}, {missed(10), missed(20)}, {missed(30), missed(40)},
+               {missed(15), missed(15)}, {missed(60), missed(0)},  {missed(5), missed(5)},
+               {missed(35), missed(35)}};
+  r.finished = r.total = 14;
+  const auto ranked = RankStage(t, stage, r, 1000, 3);
+  for (std::size_t i = 1; i < ranked.size(); ++i) EXPECT_DOUBLE_EQ(ranked[i].score, 2000);
+  EXPECT_DOUBLE_EQ(ranked[2].tiebreak, 35);
+  // AUCs 15 (1), 35 (2), 15 (3), 30 (4), 5 (5), 35 (6): 2 and 6 by grid order, then 4.
+  EXPECT_EQ(Kept(ranked), (std::vector<int>{2, 6, 4, 0}));
+  EXPECT_EQ(ranked[1].rank, 4);  // 15, before setting 3's equal 15 by grid order
+  EXPECT_EQ(ranked[3].rank, 5);
+  // Objective auc: equal AUCs are broken by steps to the threshold (lower first).
+  TuneFile a = t;
+  a.objective = Objective::kAuc;
+  StageResult q;
+  RunMetrics slow = Reached(900), fast = Reached(300);
+  slow.auc = fast.auc = 70;
+  q.metrics = {{fast}, {slow}, {fast}, {Unreached()}, {slow}, {slow}, {slow}};
+  q.finished = q.total = 7;
+  EXPECT_EQ(Kept(RankStage(a, stage, q, 1000, 2)), (std::vector<int>{2, 1, 0}));
+}
+
 TEST(TuneStatistics, HolmAndTheRatioTest) {
   const auto h = spotter::HolmAdjust({0.01, 0.04, 0.03});
   ASSERT_EQ(h.size(), 3u);

@@ -89,6 +89,10 @@ struct SettingScore {
   /// objective steps: the mean over seeds of steps to threshold, a run not reaching it counting
   /// as unreached_factor x the rung's steps (lower is better); auc: the mean AUC (higher).
   double score = 0;
+  /// Breaks equal scores: the other objective's score (objective steps: the mean AUC, higher
+  /// first; auc: the steps score, lower first). On a rung too short for anyone to reach the
+  /// threshold every steps score is the same, and the AUC still tells the settings apart.
+  double tiebreak = 0;
   int rank = 0;       ///< 1 is best among the competitors; 0 for the baseline.
   bool kept = false;  ///< Goes on to the next rung (or, in the last, is a finalist).
 };
@@ -115,7 +119,8 @@ SPOTTER_API double Score(Objective objective, const std::vector<RunMetrics>& run
 /// most n.
 SPOTTER_API std::size_t KeepCount(const Rung& rung, std::size_t competitors);
 /// Scores every setting of a complete stage, ranks the competitors (best score first; equal
-/// scores by setting order, so the choice is a function of the finished runs alone) and marks
+/// scores by the tie-break, then by setting order, so the choice is a function of the finished
+/// runs alone) and marks
 /// the best `keep` as kept. The result is in the stage's setting order.
 SPOTTER_API std::vector<SettingScore> RankStage(const TuneFile& tune, const sweep::SweepFile& stage,
                                                 const StageResult& result, std::int64_t steps,
