@@ -5,7 +5,7 @@
 # that, which keeps the slow settings' misses visible and costs a third.
 #   spotter tune configs/tune/inverted-double-pendulum.yaml --jobs 2 --out tunes/inverted-double-pendulum
 #
-# Budget (not yet run as a tune): the paper grid's 1,000,000-step runs took about 37 s each
+# Budget, estimated before the run: the paper grid's 1,000,000-step runs took about 37 s each
 # (37 runs in 11 min with --jobs 2), so about 11 s per 300,000 steps. The stages:
 #   rung 1: 11 settings + baseline x 2 seeds x  75,000 steps = 24 runs,  1.8 M steps
 #   rung 2:  4 settings + baseline x 3 seeds x 150,000 steps = 15 runs,  2.25 M steps
@@ -13,7 +13,13 @@
 #   held-out: 2 finalists + baseline x 20 seeds x 300,000   = 60 runs, 18.0 M steps
 # 26.5 M steps: some 10 min with --jobs 2 quiet, 25 min loaded. Rung 1's 75,000 steps is just
 # under the baseline's 100,000 to threshold: there a setting that helps shows as a hit, and the
-# unreached factor ranks the rest by nothing but misses, so rung 1 keeps a third, not fewer.
+# others are ranked by their mean evaluation return (the tie-break), so rung 1 keeps a third.
+#
+# Run on the project's AMD EPYC (quiet, --jobs 2): 114 runs, of which the 62 that an earlier
+# attempt (before ties had a tie-break; 114 runs in 11 min 43 s) had not run took 7 min 34 s.
+# No setting reached 9100 in rung 1. The pick, the 0.4 rad band widened to 1 rad over 100,000 steps with -3, reached
+# 9100 in a median 92,500 steps on the 20 held-out seeds against 95,000 without boundary: ratio
+# 0.97 [0.88, 1.12], no clear difference (docs/reproduction/tune-inverted-double-pendulum.md).
 description: tune InvertedDoublePendulum's joint-flex boundary (limit, penalty, schedule), PPO with CleanRL's continuous settings
 env: inverted-double-pendulum
 agent: ppo

@@ -1,0 +1,115 @@
+# A tune of InvertedDoublePendulum's joint-flex boundary under the paper's agent (tensorforce
+# 0.6.5's PPO without a critic, docs/paper-agent.md): the search space, the rungs and the held-out
+# seeds are configs/tune/inverted-double-pendulum.yaml's, so the two tunes differ only in the
+# agent; the agent's settings are configs/paper-agent/inverted-double-pendulum.yaml's, each with
+# its source beside it.
+#   spotter tune configs/tune/paper-agent-inverted-double-pendulum.yaml --jobs 2 --out tunes/pa-idp
+#
+# The budget is twice the CleanRL tune's: this agent learns the double pendulum later. Two probe
+# runs without a boundary (300,000 steps, evaluations every 5,000) reached 9100 at 220,000 steps
+# and not at all (8,445 at 300,000, after a climb from 490 at 240,000), about 10 s each on the
+# project's AMD EPYC. So 600,000 steps in all, and rungs at a third and two thirds of it:
+#   rung 1: 11 settings + baseline x 2 seeds x 200,000 steps = 24 runs,  4.8 M steps
+#   rung 2:  4 settings + baseline x 3 seeds x 400,000 steps = 15 runs,  6.0 M steps
+#   rung 3:  2 settings + baseline x 5 seeds x 600,000 steps = 15 runs,  9.0 M steps
+#   held-out: 2 finalists + baseline x 20 seeds x 600,000   = 60 runs, 36.0 M steps
+# 55.8 M steps at about 30,000 steps/s a job: some 16 min with --jobs 2 on a quiet machine.
+#
+# Run on the project's AMD EPYC (quiet, --jobs 2): 114 runs in 14 min 8 s. The pick, the 0.6 rad
+# band with -3: on the 20 held-out seeds the median run of every setting stays short of 9100
+# (the baseline reaches it on 6 seeds, the pick on 7): no verdict, "baseline not reached"
+# (docs/reproduction/tune-paper-agent-inverted-double-pendulum.md).
+description: tune InvertedDoublePendulum's joint-flex boundary (limit, penalty, schedule) under the paper's agent
+env: inverted-double-pendulum
+agent: ppo
+boundary: joint-flex
+intervention: push
+steps: 600000
+eval-every: 5000
+eval-episodes: 10
+checkpoint-every: 100000
+threads: 1
+set:
+  boundary.signal: hinge2_angle
+  # The agent: tensorforce 0.6.5's PPO (Agent.create(agent='ppo', ...)) with its defaults, as
+  # docs/paper-agent.md lists them; each value's source is a line of tensorforce's source at
+  # tag 0.6.5 (paths inside tensorforce/). Values marked CHOICE are not tensorforce defaults.
+  agent.num_envs: 1                      # parallel_interactions 1: agents/ppo.py:174
+  agent.batch_episodes: 10               # CHOICE: batch_size has no default (agents/ppo.py:61-63,
+                                         # 155); 10 as tensorforce's examples/quickstart.py:26-44
+                                         # update every batch_size episodes, on the latest ones:
+                                         # agents/ppo.py:161, 230; core/models/tensorforce.py:
+                                         # 230-240, 1633-1650, 2127
+  agent.num_steps: 10000                 # room for the batch: 10 episodes of at most 1000 steps
+                                         # (memory 'minimum': core/models/tensorforce.py:518-522)
+  agent.critic: false                    # baseline=None, the advantage is G_t: agents/ppo.py:166,
+                                         # 241-249; core/models/tensorforce.py:1920-1926
+  agent.gamma: 0.99                      # discount: agents/ppo.py:163
+  agent.norm_adv: false                  # advantage_processing not passed: agents/ppo.py:241-249
+  agent.norm_obs: false                  # no running statistics: agents/ppo.py:168
+  agent.norm_reward: false               # reward_processing None: agents/ppo.py:163-164
+  agent.obs_scaling: bounds              # state_preprocessing linear_normalization: agents/ppo.py:
+                                         # 168; core/layers/normalization.py:69-89
+                                         # (no observation bound is finite here: unchanged)
+  agent.learning_rate: 1.0e-3            # agents/ppo.py:161
+  agent.anneal_lr: false                 # a constant learning rate: agents/ppo.py:232-235
+  agent.adam_eps: 1.0e-7                 # keras Adam's defaults: core/optimizers/tf_optimizer.py:
+                                         # 27, 132-134
+  agent.max_grad_norm: 0                 # clipping_threshold None: core/optimizers/
+                                         # tf_optimizer.py:76, 89-90
+  agent.minibatch_sampling: replacement  # subsampling_step draws with tf.random.uniform:
+                                         # core/optimizers/subsampling_step.py:58-94
+  agent.update_epochs: 10                # multi_step 10 Adam steps per update: agents/ppo.py:161;
+                                         # core/optimizers/multi_step.py:56-60
+  agent.minibatch_fraction: 0.33         # subsampling_fraction 0.33: agents/ppo.py:161
+  agent.clip_range: tensorforce          # [1 / (1 + eps), 1 + eps]: core/objectives/
+                                         # policy_gradient.py:133-145
+  agent.clip_coef: 0.25                  # likelihood_ratio_clipping 0.25: agents/ppo.py:163
+  agent.ent_coef: 0.01                   # CHOICE: entropy_regularization is 0 by default
+                                         # (agents/ppo.py:172); the paper names entropy
+                                         # regularization but not its value: 0.01.
+                                         # tensorforce: -c mean(H) over the action's components,
+                                         # core/models/tensorforce.py:2899-2922, core/policies/
+                                         # stochastic_policy.py:221-233 (gaussian tensorforce
+                                         # averages too)
+  agent.hidden_sizes: "64,64"            # the 'auto' network, size 64, depth 2: core/networks/
+                                         # auto.py:50
+  agent.activation: tanh                 # Dense's default: core/layers/dense.py:48
+  agent.init: orthogonal                 # orthogonal weights, zero biases: core/layers/dense.py:
+                                         # 93-101; core/module.py:607-632
+  agent.hidden_gain: 1                   # gain 1 (sqrt 2 only for relu): core/layers/dense.py:93-101
+                                         # the heads' 0.01 is the plugin's as tensorforce's:
+                                         # core/distributions/categorical.py:100-106,
+                                         # core/distributions/gaussian.py:81-86
+  agent.target_kl: 0                     # no early stop (tensorforce has none)
+  agent.gaussian: tensorforce            # state-dependent spread, (softplus(z) + 0.2) / (log 2
+                                         # + 0.2) x 0.25 for a bounded action, the sample
+                                         # tanh-squashed into the bounds: core/distributions/
+                                         # gaussian.py:44, 63-92, 154-183, 287-344
+  agent.backend: eigen
+  # Not used without a critic: gae_lambda, vf_coef, clip_vloss.
+sweep:
+  threshold: 9100
+  grid:
+    - boundary: none
+    - boundary: joint-flex
+      boundary.limit: [0.4, 0.5, 0.6]
+      boundary.penalty: [0, -3, -7]
+    # A tight limit loosened over the first 100,000 steps.
+    - boundary: joint-flex
+      boundary.penalty: -3
+      schedule.boundary.limit: ['0.4@0,1.0@100000']
+    - boundary: joint-flex
+      boundary.limit: 0.5
+      boundary.penalty: -3
+      boundary-off-when: eval>=8000
+tune:
+  objective: steps
+  unreached_factor: 2
+  search_seeds: 5
+  heldout_seeds: 101..120
+  finalists: 2
+  rungs:
+    - {steps: 200000, seeds: 2, keep: 1/3}
+    - {steps: 400000, seeds: 3, keep: 1/2}
+    - {steps: 600000, seeds: 5}
