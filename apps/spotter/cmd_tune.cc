@@ -250,7 +250,7 @@ std::string TuneCsv(const TuneResult& res) {
       csv << "rung-" << r + 1 << ',' << rec.rung.steps << ',' << s.seeds << ','
           << CsvQuoted(s.label) << ',' << rec.stage.settings[i].id << ',' << (s.baseline ? 1 : 0)
           << ',' << (s.baseline ? "" : std::to_string(s.rank)) << ',' << (s.kept ? 1 : 0) << ','
-          << s.reached << ',' << Csv(s.score) << ",,,,,,,,,,,,,," << Csv(s.tiebreak) << '\n';
+          << s.reached << ',' << Csv(s.score) << std::string(15, ',') << Csv(s.tiebreak) << '\n';
     }
   }
   for (std::size_t i = 0; i < res.rows.size(); ++i) {

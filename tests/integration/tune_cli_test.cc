@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <map>
 
 #include "cli_util.h"
@@ -63,9 +64,13 @@ TEST(Tune, ATinyTuneRunsItsStagesWritesItsOutputsAndRerunsNothing) {
   EXPECT_THAT(md, HasSubstr("## Held-out: 2000 steps x 3 seeds (101..103"));
   EXPECT_THAT(md, HasSubstr("(tune's pick)"));
   EXPECT_THAT(md, HasSubstr("### The pre-declared comparison"));
+  EXPECT_THAT(md, HasSubstr("| rank | setting | seeds | reached | score | tie-break | kept |"));
+  EXPECT_THAT(md, HasSubstr("Equal scores: the lower steps to 20"));
   const auto csv = SplitLines(Slurp(out / "tune.csv"));
   ASSERT_EQ(csv.size(), 1u + 3 + 2 + 2);  // header, rung 1, rung 2, held-out
   EXPECT_THAT(csv[0], HasSubstr("stage,steps,seeds,setting"));
+  EXPECT_THAT(csv[0], ::testing::EndsWith(",tiebreak"));
+  for (const auto& line : csv) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 24) << line;
   EXPECT_THAT(csv.back(), HasSubstr("heldout,2000,3,\"no boundary\""));
   // winner.yaml is a sweep file whose runs are the held-out stage's: nothing left to run.
   const auto w = Spotter("sweep '" + (out / "winner.yaml").string() + "' --out '" +
