@@ -3,7 +3,7 @@
 # the env's own 3800 is out of reach in a million steps).
 #   spotter tune configs/tune/hopper.yaml --jobs 2 --out tunes/hopper
 #
-# Budget (not yet run as a tune): a 1,000,000-step Hopper run takes about 70 s (25 runs in 15 min
+# Budget, estimated before the run: a 1,000,000-step Hopper run takes about 70 s (25 runs in 15 min
 # with --jobs 2, docs/reproduction.md). Hopper is the expensive task, so the search is small and
 # the held-out stage has 10 seeds, not 20 (where the 8-hour plan cuts):
 #   rung 1: 8 settings + baseline x 2 seeds x   250,000 steps = 18 runs,  4.5 M steps
@@ -14,6 +14,14 @@
 # steps is where the paper grid's runs first reach 2500, so objective auc (the mean evaluation
 # return), which ranks runs that have not reached the threshold yet, is used for the search; the
 # held-out verdict is on steps to 2500 all the same.
+#
+# Run on the project's AMD EPYC (quiet, --jobs 2): 69 runs in 14 min 54 s. The pick, the +-0.15
+# band widened to +-1 rad over 500,000 steps with -3, reached 2500 in a median 155,000 steps on
+# the 10 held-out seeds against 195,000 without boundary: ratio 0.79 [0.45, 1.14], no clear
+# difference, with about half the falls on the way (699 [588, 939] terminated episodes against
+# 1,310 [1,082, 1,682]; docs/reproduction/tune-hopper.md). The +-0.3 bands below lie outside
+# Hopper's healthy_angle_range (+-0.2 rad): the episode ends before they are touched, so their
+# runs are the baseline's, byte for byte. They stay, as run.
 description: tune Hopper's torso-angle band (width, penalty, schedule), PPO with CleanRL's continuous settings
 env: hopper
 agent: ppo

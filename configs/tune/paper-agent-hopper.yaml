@@ -4,6 +4,11 @@
 # configs/paper-agent/hopper.yaml's, each with its source beside it.
 #   spotter tune configs/tune/paper-agent-hopper.yaml --jobs 2 --out tunes/pa-hopper
 #
+# A 1,000,000-step Hopper run of this agent takes about 25 s on the project's AMD EPYC; two probe
+# runs without a boundary ended at evaluation returns of 242 and 341. Run (quiet, --jobs 2): 69
+# runs in 11 min 6 s; no run reaches 2500, every band that acts lowers the AUC in rung 1, and the
+# finalists are the +-0.3 bands, which never act (Hopper ends at +-0.2 rad): no verdict
+# (docs/reproduction/tune-paper-agent-hopper.md).
 description: tune Hopper's torso-angle band (width, penalty, schedule) under the paper's agent
 env: hopper
 agent: ppo
