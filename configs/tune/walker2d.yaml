@@ -5,13 +5,19 @@
 # baseline to about 140,000 steps, then fell behind (docs/reproduction.md).
 #   spotter tune configs/tune/walker2d.yaml --jobs 2 --out tunes/walker2d
 #
-# Budget (not yet run as a tune): a 1,000,000-step Walker2d run takes 55 to 67 s. The stages:
+# Budget, estimated before the run: a 1,000,000-step Walker2d run takes 55 to 67 s. The stages:
 #   rung 1: 8 settings + baseline x 2 seeds x   250,000 steps = 18 runs,  4.5 M steps
 #   rung 2: 3 settings + baseline x 3 seeds x   500,000 steps = 12 runs,  6 M steps
 #   rung 3: 2 settings + baseline x 3 seeds x 1,000,000 steps =  9 runs,  9 M steps
 #   held-out: 2 finalists + baseline x 10 seeds x 1,000,000  = 30 runs, 30 M steps
 # about 50 M steps: 30 min with --jobs 2 quiet, an hour loaded; 10 held-out seeds, not 20, to fit
 # the 8-hour plan. Objective auc for the search (few runs reach 3000 by 250,000 steps).
+#
+# Run on the project's AMD EPYC (quiet, --jobs 2): 69 runs in 21 min 34 s. The pick, the +-0.25
+# band widened to +-1.5 rad over 300,000 steps with -7: ratio 1.06 [0.62, 1.50] on the 10
+# held-out seeds, no clear difference; the same band dropped at 140,000 steps 0.62 [0.37, 1.15].
+# Both fall far less on the way (1,120 and 513 terminated episodes before 3000 against 2,056;
+# docs/reproduction/tune-walker2d.md).
 description: tune Walker2d's torso-pitch band (width, penalty, schedule), PPO with CleanRL's continuous settings
 env: walker2d
 agent: ppo

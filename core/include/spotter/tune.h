@@ -120,8 +120,7 @@ SPOTTER_API double Score(Objective objective, const std::vector<RunMetrics>& run
 SPOTTER_API std::size_t KeepCount(const Rung& rung, std::size_t competitors);
 /// Scores every setting of a complete stage, ranks the competitors (best score first; equal
 /// scores by the tie-break, then by setting order, so the choice is a function of the finished
-/// runs alone) and marks
-/// the best `keep` as kept. The result is in the stage's setting order.
+/// runs alone) and marks the best `keep` as kept. The result is in the stage's setting order.
 SPOTTER_API std::vector<SettingScore> RankStage(const TuneFile& tune, const sweep::SweepFile& stage,
                                                 const StageResult& result, std::int64_t steps,
                                                 std::size_t keep);
