@@ -17,9 +17,10 @@
 #
 # Run on the project's AMD EPYC (quiet, --jobs 2): 114 runs, of which the 62 that an earlier
 # attempt (before ties had a tie-break; 114 runs in 11 min 43 s) had not run took 7 min 34 s.
-# No setting reached 9100 in rung 1. The pick, the 0.4 rad band widened to 1 rad over 100,000 steps with -3, reached
-# 9100 in a median 92,500 steps on the 20 held-out seeds against 95,000 without boundary: ratio
-# 0.97 [0.88, 1.12], no clear difference (docs/reproduction/tune-inverted-double-pendulum.md).
+# No setting reached 9100 in rung 1. The pick, the 0.4 rad band widened to 1 rad over 100,000
+# steps with -3, reached 9100 in a median 92,500 steps on the 20 held-out seeds against 95,000
+# without boundary: ratio 0.97 [0.88, 1.12], no clear difference
+# (docs/reproduction/tune-inverted-double-pendulum.md).
 description: tune InvertedDoublePendulum's joint-flex boundary (limit, penalty, schedule), PPO with CleanRL's continuous settings
 env: inverted-double-pendulum
 agent: ppo
