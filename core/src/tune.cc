@@ -391,6 +391,7 @@ std::vector<SettingScore> RankStage(const TuneFile& tune, const sweep::SweepFile
                                     std::size_t keep) {
   std::vector<SettingScore> scores;
   const bool lower = tune.objective == Objective::kSteps;
+  const Objective other = lower ? Objective::kAuc : Objective::kSteps;  // the tie-break's
   const std::vector<int> origins = StageOrigins(tune, stage);
   for (std::size_t i = 0; i < stage.settings.size(); ++i) {
     const sweep::Setting& s = stage.settings[i];
@@ -401,7 +402,6 @@ std::vector<SettingScore> RankStage(const TuneFile& tune, const sweep::SweepFile
     sc.seeds = static_cast<int>(result.metrics[i].size());
     for (const auto& m : result.metrics[i]) sc.reached += m.steps_to_threshold ? 1 : 0;
     sc.score = Score(tune.objective, result.metrics[i], steps, tune.unreached_factor);
-    const Objective other = lower ? Objective::kAuc : Objective::kSteps;
     sc.tiebreak = Score(other, result.metrics[i], steps, tune.unreached_factor);
     scores.push_back(sc);
   }
